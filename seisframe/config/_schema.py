@@ -1,0 +1,221 @@
+"""The campaign file of FORMATS.md as pydantic models: one class a table, SI units throughout."""
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+__all__ = [
+    "Section", "Member", "FrameSpec", "DampingSpec", "RecordSpec", "ScaleSpec", "AnalysisSpec",
+    "OutputSpec", "Campaign",
+]
+
+Point = tuple[float, float]
+
+
+class _Table(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+def _finite(value, what):
+    if not math.isfinite(value):
+        raise ValueError(f"{what} must be finite, got {value}")
+    return value
+
+
+class Section(_Table):
+    """A named cross section: E (Pa), A (m^2), I (m^4), rho (kg/m^3), all positive."""
+
+    E: float = Field(gt=0, allow_inf_nan=False)
+    A: float = Field(gt=0, allow_inf_nan=False)
+    I: float = Field(gt=0, allow_inf_nan=False)  # noqa: E741
+    rho: float = Field(gt=0, allow_inf_nan=False)
+
+
+class Member(_Table):
+    """A straight member between two named nodes, meshed into `elements` equal elements."""
+
+    start: str = Field(alias="from")
+    end: str = Field(alias="to")
+    section: str
+    elements: int = Field(default=1, ge=1, le=10_000)
+
+
+Support = Literal["fixed", "pinned", "roller"]
+
+
+class FrameSpec(_Table):
+    """Nodes (m), members, supports, hinges, lumped masses (kg), nodal loads (N) and gravity (m/s^2)."""
+
+    nodes: dict[str, Point]
+    members: list[Member] = Field(min_length=1)
+    supports: dict[str, Support] = {}
+    hinges: list[str] = []
+    masses: dict[str, float] = {}
+    loads: dict[str, Point] = {}
+    gravity: float = Field(default=9.81, ge=0, allow_inf_nan=False)
+
+    @field_validator("nodes")
+    @classmethod
+    def _finite_nodes(cls, nodes):
+        for name, (x, y) in nodes.items():
+            _finite(x, f"node {name} x")
+            _finite(y, f"node {name} y")
+        return nodes
+
+    @field_validator("masses")
+    @classmethod
+    def _non_negative_masses(cls, masses):
+        for name, m in masses.items():
+            if not (math.isfinite(m) and m >= 0):
+                raise ValueError(f"mass at node {name} must be finite and >= 0, got {m}")
+        return masses
+
+
+class DampingSpec(_Table):
+    """Rayleigh damping: ratios `zeta` fitted at flexible `modes`, or paired `alpha` (1/s), `beta` (s)."""
+
+    zeta: list[float] | None = None
+    modes: list[int] = [1, 2]
+    alpha: list[float] | None = None
+    beta: list[float] | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        explicit = self.alpha is not None or self.beta is not None
+        if self.zeta is not None and explicit:
+            raise ValueError("give either zeta or alpha and beta, not both")
+        if self.zeta is None and not explicit:
+            raise ValueError("give zeta, or alpha and beta")
+        if explicit:
+            self.alpha = self.alpha if self.alpha is not None else [0.0] * len(self.beta)
+            self.beta = self.beta if self.beta is not None else [0.0] * len(self.alpha)
+            if len(self.alpha) != len(self.beta):
+                raise ValueError(f"alpha has {len(self.alpha)} values and beta {len(self.beta)}: they are paired")
+            if min(self.alpha + self.beta) < 0:
+                raise ValueError("alpha and beta must be >= 0")
+        else:
+            if not self.zeta or min(self.zeta) < 0 or max(self.zeta) >= 1:
+                raise ValueError("zeta must be a non-empty list of ratios in [0, 1)")
+            if not 1 <= len(self.modes) <= 2 or min(self.modes) < 1:
+                raise ValueError("modes must name one or two flexible modes, counted from 1")
+        return self
+
+
+class RecordSpec(_Table):
+    """One ground-motion component: a name and a file (relative to the campaign file's folder)."""
+
+    name: str
+    file: str
+    units: str | None = None
+    channel: str | None = None
+
+
+class ScaleSpec(_Table):
+    """The scale axis: exactly one of factor, pga (m/s^2) or sa (m/s^2); time: time-axis factor."""
+
+    factor: list[float] | None = None
+    pga: list[float] | None = None
+    sa: list[float] | None = None
+    period: float | None = Field(default=None, gt=0)
+    time: float = Field(default=1.0, gt=0, allow_inf_nan=False)
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        given = [k for k in ("factor", "pga", "sa") if getattr(self, k) is not None]
+        if len(given) > 1:
+            raise ValueError(f"give one of factor, pga, sa, not {' and '.join(given)}")
+        for k in given:
+            values = getattr(self, k)
+            if not values or min(values) <= 0 or not all(math.isfinite(v) for v in values):
+                raise ValueError(f"{k} must be a non-empty list of positive values")
+        return self
+
+    @property
+    def kind(self):
+        """factor | pga | sa."""
+        for k in ("pga", "sa"):
+            if getattr(self, k) is not None:
+                return k
+        return "factor"
+
+    @property
+    def values(self):
+        """The targets of the scale axis (1.0 when no [scale] table gives any)."""
+        return getattr(self, self.kind) or [1.0]
+
+
+class AnalysisSpec(_Table):
+    """What to solve and how: analysis type, formulation, integrator, step (s) and duration (s)."""
+
+    type: Literal["dynamic", "static", "modal"] = "dynamic"
+    formulation: Literal["ancf", "linear"] = "ancf"
+    integrator: Literal["newmark", "hht", "central-difference", "modal"] = "newmark"
+    dt: float | None = Field(default=None, gt=0, allow_inf_nan=False)
+    duration: float | None = Field(default=None, gt=0, allow_inf_nan=False)
+    initial: Literal["static", "undeformed"] = "static"
+    modes: int = Field(default=6, ge=1)
+    hht_alpha: float = Field(default=-0.05, ge=-1 / 3, le=0)
+    force: bool = False
+    tolerance: float = Field(default=1e-8, gt=0, lt=1)
+    max_iterations: int = Field(default=25, ge=1)
+    load_steps: int = Field(default=10, ge=1)
+
+    @model_validator(mode="after")
+    def _modal_is_linear(self):
+        if self.integrator == "modal" and self.formulation != "linear":
+            raise ValueError("integrator 'modal' needs formulation = 'linear'")
+        return self
+
+
+Quantity = Literal["displacement", "velocity", "acceleration", "reaction"]
+
+
+class OutputSpec(_Table):
+    """Where the result goes (relative to the campaign file), which nodes and quantities, how often."""
+
+    path: str = "results.nc"
+    nodes: list[str] | Literal["all"] | None = None  # None: the frame's named nodes
+    quantities: list[Quantity] = ["displacement", "acceleration"]
+    every: int = Field(default=1, ge=1)
+
+
+class Campaign(_Table):
+    """A whole campaign file."""
+
+    title: str = ""
+    sections: dict[str, Section] = Field(min_length=1)
+    frame: FrameSpec
+    variants: dict[str, list] = {}
+    damping: DampingSpec | None = None
+    records: list[RecordSpec] = []
+    scale: ScaleSpec = ScaleSpec()
+    analysis: AnalysisSpec = AnalysisSpec()
+    output: OutputSpec = OutputSpec()
+
+    @model_validator(mode="after")
+    def _names_exist(self):
+        frame = self.frame
+        for i, member in enumerate(frame.members):
+            for key, node in (("from", member.start), ("to", member.end)):
+                if node not in frame.nodes:
+                    raise ValueError(f"frame.members[{i}].{key}: unknown node {node!r}")
+            if member.section not in self.sections:
+                raise ValueError(f"frame.members[{i}].section: unknown section {member.section!r}")
+        for key in ("supports", "masses", "loads"):
+            for node in getattr(frame, key):
+                if node not in frame.nodes:
+                    raise ValueError(f"frame.{key}: unknown node {node!r}")
+        for node in frame.hinges:
+            if node not in frame.nodes:
+                raise ValueError(f"frame.hinges: unknown node {node!r}")
+        if isinstance(self.output.nodes, list):
+            for node in self.output.nodes:
+                if node not in frame.nodes:
+                    raise ValueError(f"output.nodes: unknown node {node!r}")
+        names = [r.name for r in self.records]
+        for name in names:
+            if names.count(name) > 1:
+                raise ValueError(f"records: the name {name!r} is used twice")
+        return self

@@ -1,0 +1,321 @@
+"""A frame meshed into the paper's elements and assembled into constant arrays (paper §3).
+
+Every mesh node carries its position (x, y) and one slope vector per *slope group*: a plain node has
+one, the slope of its reference member (the first member that reaches it); a hinge node gives each
+member its own. A member end sees the slope ``R(θ_member − θ_reference) d`` of its group: a constant
+rotation (paper eq. 31-32, generalised to any number of members at any angles), so that ``Aᵀ M A`` and
+``Aᵀ K_b A`` stay constant and the frame stays an ODE.
+
+The unknowns are the displacements ``u = q − q₀`` from the reference configuration q₀ of the free
+coordinates (supports removed), ordered by reverse Cuthill-McKee so the matrices have a narrow band.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+from .._errors import SeisframeError
+from ._element import element_bending_stiffness, element_gravity_load, element_mass_matrix
+
+__all__ = ["Model", "build_model"]
+
+
+@dataclass
+class Model:
+    """The constant arrays of a frame, on the free coordinates (n of them).
+
+    Attributes
+    ----------
+    node_names : list of str
+        Mesh nodes: the frame's named nodes first, then interior nodes named ``"A-B:k"``.
+    node_position : ndarray (n_nodes, 2)
+        Reference positions, m.
+    reference : ndarray (n_full,)
+        q₀: all coordinates of the reference configuration (positions m, slopes 1).
+    free : ndarray (n,)
+        Full index of each free coordinate, in solver order.
+    mass_matrix, bending_stiffness, axial_stiffness : ndarray (n, n)
+        M (kg), K_b (N/m) and the axial tangent at q₀ (N/m), constant.
+    load : ndarray (n,)
+        Q: gravity, lumped-mass weight and nodal loads, N.
+    ground_influence : ndarray (n,)
+        ``(M ι)`` on the free coordinates, kg: the effective force is ``−ground_influence · a_g``.
+    ground_direction : ndarray (n,)
+        ι on the free coordinates: 1 on x positions (absolute acceleration = relative + ι a_g).
+    element_position_index : ndarray (n_el, 4) of int
+        Free index of x_A, y_A, x_B, y_B of each element, −1 where fixed.
+    element_chord : ndarray (n_el, 2)
+        Reference chord r_B − r_A, m.
+    element_length, element_axial_rigidity : ndarray (n_el,)
+        l (m) and EA (N).
+    node_index : ndarray (n_nodes, 2) of int
+        Free index of each node's x and y position, −1 where fixed.
+    support_names : list of str
+        Supported nodes, in file order.
+    reaction_index : ndarray (n_supports, 2) of int
+        Row of each support's x and y reaction among the constrained coordinates, −1 where free.
+    reaction_mass, reaction_bending, reaction_axial : ndarray (n_rows, n)
+        Rows of M, K_b and the axial tangent at q₀ of the constrained position coordinates, on the
+        free columns; with ``reaction_ground`` (M ι on those rows, kg), ``reaction_load`` (N) and
+        ``element_reaction_index`` (n_el, 4) they give the support forces.
+    """
+
+    node_names: list
+    node_position: np.ndarray
+    reference: np.ndarray
+    free: np.ndarray
+    mass_matrix: np.ndarray
+    bending_stiffness: np.ndarray
+    axial_stiffness: np.ndarray
+    load: np.ndarray
+    ground_influence: np.ndarray
+    ground_direction: np.ndarray
+    element_position_index: np.ndarray
+    element_reaction_index: np.ndarray
+    element_chord: np.ndarray
+    element_length: np.ndarray
+    element_axial_rigidity: np.ndarray
+    element_nodes: np.ndarray
+    node_index: np.ndarray
+    support_names: list
+    reaction_index: np.ndarray
+    reaction_mass: np.ndarray
+    reaction_bending: np.ndarray
+    reaction_axial: np.ndarray
+    reaction_ground: np.ndarray
+    reaction_load: np.ndarray
+    n_frame_nodes: int
+
+    @property
+    def n_coordinates(self) -> int:
+        """Number of free coordinates."""
+        return len(self.free)
+
+    @property
+    def n_elements(self) -> int:
+        """Number of elements."""
+        return len(self.element_length)
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """K_b plus the axial tangent at q₀: the constant stiffness of the `linear` formulation, N/m."""
+        return self.bending_stiffness + self.axial_stiffness
+
+
+def _rotation(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+def axial_tangent(chord, axial_rigidity, length):
+    """The 2x2 axial tangent ``(EA/l) n nᵀ + (EA ε / l_d)(I − n nᵀ)`` of one element, N/m.
+
+    Parameters
+    ----------
+    chord : ndarray (2,)
+        Current chord r_B − r_A, m.
+    axial_rigidity, length : float
+        EA (N) and the undeformed length l (m).
+    """
+    current = np.hypot(*chord)
+    n = chord / current
+    strain = (current - length) / length
+    nn = np.outer(n, n)
+    return axial_rigidity / length * nn + axial_rigidity * strain / current * (np.eye(2) - nn)
+
+
+def _check_geometry(frame):
+    names = list(frame.nodes)
+    xy = np.array([frame.nodes[n] for n in names], dtype=float)
+    scale = max(np.ptp(xy, axis=0).max(), 1.0)
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            if np.hypot(*(xy[i] - xy[j])) <= 1e-9 * scale:
+                raise SeisframeError(f"frame.nodes: {names[i]} and {names[j]} are at the same position")
+    used = set()
+    for k, m in enumerate(frame.members):
+        if m.start == m.end or np.hypot(*(xy[names.index(m.end)] - xy[names.index(m.start)])) <= 1e-9 * scale:
+            raise SeisframeError(f"frame.members[{k}]: member {m.start}-{m.end} has zero length")
+        used.update((m.start, m.end))
+    for n in names:
+        if n not in used:
+            raise SeisframeError(f"frame.nodes: node {n} belongs to no member")
+
+
+class _Mesh:
+    """Mesh nodes, slope groups and elements of a frame, before assembly."""
+
+    def __init__(self, frame, sections):
+        _check_geometry(frame)
+        self.names = list(frame.nodes)
+        self.xy = [np.array(frame.nodes[n], dtype=float) for n in self.names]
+        self.position_dof = {}  # node index -> (dof x, dof y)
+        self.n_dof = 0
+        for i in range(len(self.names)):
+            self._add_position(i)
+        self.group_of = {}  # (node index, member index) -> slope group
+        self.group_dof, self.group_angle = [], []
+        self.elements = []  # (node a, node b, group a, group b, angle, section)
+        hinges = set(frame.hinges)
+        for k, m in enumerate(frame.members):
+            a, b = self.names.index(m.start), self.names.index(m.end)
+            chord = self.xy[b] - self.xy[a]
+            angle = np.arctan2(chord[1], chord[0])
+            section = sections[m.section]
+            ends = [self._end_group(a, k, angle, m.start in hinges)]
+            chain = [a]
+            for j in range(1, m.elements):
+                self.names.append(f"{m.start}-{m.end}:{j}")
+                self.xy.append(self.xy[a] + chord * j / m.elements)
+                chain.append(len(self.names) - 1)
+                self._add_position(chain[-1])
+                ends.append(self._new_group(angle))
+            chain.append(b)
+            ends.append(self._end_group(b, k, angle, m.end in hinges))
+            for j in range(m.elements):
+                self.elements.append((chain[j], chain[j + 1], ends[j], ends[j + 1], angle, section))
+
+    def _add_position(self, node):
+        self.position_dof[node] = (self.n_dof, self.n_dof + 1)
+        self.n_dof += 2
+
+    def _new_group(self, angle):
+        self.group_dof.append((self.n_dof, self.n_dof + 1))
+        self.group_angle.append(angle)
+        self.n_dof += 2
+        return len(self.group_dof) - 1
+
+    def _end_group(self, node, member, angle, hinge):
+        key = (node, member if hinge else None)
+        if key not in self.group_of:
+            self.group_of[key] = self._new_group(angle)
+        return self.group_of[key]
+
+    def groups_at(self, node):
+        return [g for (n, _), g in self.group_of.items() if n == node]
+
+
+def _constrained(mesh, frame):
+    fixed = []
+    for name, kind in frame.supports.items():
+        node = mesh.names.index(name)
+        dx, dy = mesh.position_dof[node]
+        fixed += [dy] if kind == "roller" else [dx, dy]
+        if kind == "fixed":
+            for g in mesh.groups_at(node):
+                fixed += list(mesh.group_dof[g])
+    return sorted(set(fixed))
+
+
+def _assemble(mesh, frame):
+    n = mesh.n_dof
+    mass, bending, axial = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+    load = np.zeros(n)
+    for a, b, ga, gb, angle, s in mesh.elements:
+        length = np.hypot(*(mesh.xy[b] - mesh.xy[a]))
+        index = [*mesh.position_dof[a], *mesh.group_dof[ga], *mesh.position_dof[b], *mesh.group_dof[gb]]
+        transform = np.eye(8)
+        transform[2:4, 2:4] = _rotation(angle - mesh.group_angle[ga])
+        transform[6:8, 6:8] = _rotation(angle - mesh.group_angle[gb])
+        ix = np.ix_(index, index)
+        mass[ix] += transform.T @ element_mass_matrix(s.rho, s.A, length) @ transform
+        bending[ix] += transform.T @ element_bending_stiffness(s.E, s.I, length) @ transform
+        load[index] += transform.T @ element_gravity_load(s.rho, s.A, length, frame.gravity)
+        k = axial_tangent(mesh.xy[b] - mesh.xy[a], s.E * s.A, length)
+        pos = index[0:2] + index[4:6]
+        axial[np.ix_(pos, pos)] += np.block([[k, -k], [-k, k]])
+    for name, m in frame.masses.items():
+        dx, dy = mesh.position_dof[mesh.names.index(name)]
+        mass[dx, dx] += m
+        mass[dy, dy] += m
+        load[dy] -= m * frame.gravity
+    for name, (fx, fy) in frame.loads.items():
+        dx, dy = mesh.position_dof[mesh.names.index(name)]
+        load[dx] += fx
+        load[dy] += fy
+    return mass, bending, axial, load
+
+
+def _band_order(matrices, free):
+    pattern = sum(np.abs(m[np.ix_(free, free)]) for m in matrices) > 0
+    order = reverse_cuthill_mckee(csr_matrix(pattern), symmetric_mode=True)
+    return np.asarray(free)[order]
+
+
+def build_model(frame, sections) -> Model:
+    """Mesh and assemble a frame.
+
+    Parameters
+    ----------
+    frame : seisframe.config.FrameSpec
+        Nodes, members, supports, hinges, masses, loads and gravity.
+    sections : dict of str to seisframe.config.Section
+        The named cross sections.
+
+    Raises
+    ------
+    SeisframeError
+        For a zero-length member, two nodes at one position or a node outside every member.
+    """
+    mesh = _Mesh(frame, sections)
+    mass, bending, axial, load = _assemble(mesh, frame)
+    n_full = mesh.n_dof
+    reference = np.zeros(n_full)
+    for node, (dx, dy) in mesh.position_dof.items():
+        reference[[dx, dy]] = mesh.xy[node]
+    for (dx, dy), angle in zip(mesh.group_dof, mesh.group_angle):
+        reference[[dx, dy]] = np.cos(angle), np.sin(angle)
+    fixed = _constrained(mesh, frame)
+    free = _band_order([mass, bending, axial], [i for i in range(n_full) if i not in set(fixed)])
+    to_free = -np.ones(n_full, dtype=np.int64)
+    to_free[free] = np.arange(len(free))
+    influence_full = np.zeros(n_full)
+    for dx, _ in mesh.position_dof.values():
+        influence_full[dx] = 1.0
+
+    support_names = list(frame.supports)
+    rows = [d for name in support_names for d in mesh.position_dof[mesh.names.index(name)] if d in set(fixed)]
+    to_row = -np.ones(n_full, dtype=np.int64)
+    to_row[rows] = np.arange(len(rows))
+    reaction_index = np.array(
+        [[to_row[d] for d in mesh.position_dof[mesh.names.index(name)]] for name in support_names],
+        dtype=np.int64).reshape(-1, 2)
+
+    def positions(a, b):
+        return [*mesh.position_dof[a], *mesh.position_dof[b]]
+
+    element_full = np.array([positions(a, b) for a, b, *_ in mesh.elements], dtype=np.int64)
+    xy = np.array(mesh.xy)
+    ends = np.array([(a, b) for a, b, *_ in mesh.elements], dtype=np.int64)
+    ff = np.ix_(free, free)
+    rf = np.ix_(rows, free)
+    return Model(
+        node_names=mesh.names,
+        node_position=xy,
+        reference=reference,
+        free=free,
+        mass_matrix=mass[ff],
+        bending_stiffness=bending[ff],
+        axial_stiffness=axial[ff],
+        load=load[free],
+        ground_influence=(mass @ influence_full)[free],
+        ground_direction=influence_full[free],
+        element_position_index=to_free[element_full],
+        element_reaction_index=to_row[element_full],
+        element_chord=xy[ends[:, 1]] - xy[ends[:, 0]],
+        element_length=np.hypot(*(xy[ends[:, 1]] - xy[ends[:, 0]]).T),
+        element_axial_rigidity=np.array([s.E * s.A for *_, s in mesh.elements]),
+        element_nodes=ends,
+        node_index=to_free[np.array([mesh.position_dof[i] for i in range(len(mesh.names))], dtype=np.int64)],
+        support_names=support_names,
+        reaction_index=reaction_index,
+        reaction_mass=mass[rf],
+        reaction_bending=bending[rf],
+        reaction_axial=axial[rf],
+        reaction_ground=(mass @ influence_full)[rows],
+        reaction_load=load[rows],
+        n_frame_nodes=len(frame.nodes),
+    )

@@ -1,0 +1,172 @@
+"""Thin wrappers over the kernels: validate, choose, and spread runs over threads."""
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from .._errors import SeisframeError
+from ._explicit import central_difference_run
+from ._implicit import implicit_run
+from ._modal import natural_modes, tangent_stiffness
+from ._modal_superposition import modal_operators, modal_run
+from ._static import static_solve
+from ._system import make_system
+
+__all__ = ["STATUS", "equilibrium", "rayleigh_coefficients", "critical_step", "run_many"]
+
+STATUS = ("ok", "diverged", "failed")
+"""The meaning of a kernel's return code."""
+
+
+def equilibrium(model, formulation, load_steps=10, tolerance=1e-10, max_iterations=30):
+    """Static displacement under gravity and the nodal loads, m.
+
+    Raises
+    ------
+    SeisframeError
+        For a mechanism (rigid-body modes: the structure cannot carry its loads) or a Newton failure.
+    """
+    _, _, rigid = natural_modes(model.mass_matrix, model.stiffness)
+    if rigid:
+        raise SeisframeError(
+            f"frame: the structure is a mechanism ({rigid} rigid-body mode{'s' * (rigid > 1)}): it cannot carry "
+            "static loads; add supports, remove hinges, or use initial = \"undeformed\" for a dynamic run")
+    system = make_system(model, formulation)
+    out = np.zeros(model.n_coordinates)
+    if not np.any(model.load):
+        return out
+    if not static_solve(system, load_steps, tolerance, max_iterations, out):
+        raise SeisframeError("analysis: no static equilibrium found under the loads (Newton failed "
+                             "even with small load increments): the frame may buckle")
+    return out
+
+
+def rayleigh_coefficients(omega, zeta, modes):
+    """α (1/s) and β (s) of ``C = αM + βK_b`` giving ratio ζ at the flexible modes named.
+
+    Parameters
+    ----------
+    omega : ndarray
+        Circular frequencies of the flexible modes, ascending, rad/s.
+    zeta : float
+        Damping ratio.
+    modes : sequence of int
+        One mode (α = 2ζω, β = 0) or two (i, j), counted from 1.
+    """
+    if max(modes) > len(omega):
+        raise SeisframeError(f"damping.modes: mode {max(modes)} asked, the frame has {len(omega)} flexible modes")
+    if len(modes) == 1:
+        return 2.0 * zeta * omega[modes[0] - 1], 0.0
+    wi, wj = omega[modes[0] - 1], omega[modes[1] - 1]
+    return 2.0 * zeta * wi * wj / (wi + wj), 2.0 * zeta / (wi + wj)
+
+
+def critical_step(model, formulation, u=None, alpha=0.0, beta=0.0):
+    """Largest stable central-difference step, s: ``(2/ω_max)(√(1+ξ²) − ξ)``, ξ the ratio at ω_max."""
+    omega, _, _ = natural_modes(model.mass_matrix, tangent_stiffness(model, formulation, u))
+    top = omega.max()
+    ratio = alpha / (2 * top) + beta * top / 2
+    return 2.0 / top * (np.sqrt(1 + ratio**2) - ratio)
+
+
+def _empty_records(n_runs, n_records, outputs, n_reaction, quantities):
+    width = len(outputs.index)
+
+    def arr(name, w):
+        return np.full((n_runs, n_records, w if name in quantities else 0), np.nan)
+
+    return (arr("displacement", width), arr("velocity", width), arr("acceleration", width),
+            arr("reaction", n_reaction))
+
+
+def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0.0, beta=0.0, hht_alpha=-0.05,
+             tolerance=1e-8, max_iterations=25, modes=6, quantities=("displacement", "acceleration"),
+             workers=None):
+    """Run one frame under many ground-acceleration histories, spread over threads.
+
+    Parameters
+    ----------
+    model : seisframe.model.Model
+    formulation : {"ancf", "linear"}
+    integrator : {"newmark", "hht", "central-difference", "modal"}
+    outputs : Outputs
+        What to record and how often.
+    ground : ndarray (n_runs, n_steps + 1)
+        a_g of each run at t = k dt, m/s^2.
+    dt : float
+        Step, s.
+    u0 : ndarray (n,)
+        Initial displacement (from rest), m.
+    alpha, beta : float
+        Rayleigh coefficients.
+    hht_alpha : float
+        α of HHT (integrator "hht").
+    modes : int
+        Modes kept by modal superposition.
+    quantities : sequence of str
+        Which of displacement, velocity, acceleration, reaction to record.
+    workers : int, optional
+        Threads (default: the machine's cores).
+
+    Returns
+    -------
+    dict
+        ``displacement``, ``velocity``, ``acceleration`` (n_runs, n_records, n_outputs), ``reaction``
+        (n_runs, n_records, n_reaction_rows), with zero width for what was not asked, and ``status``
+        (n_runs,) of str.
+    """
+    system = make_system(model, formulation, alpha, beta)
+    ground = np.ascontiguousarray(ground, dtype=float)
+    n_runs, n_samples = ground.shape
+    n_records = (n_samples - 1) // outputs.every + 1
+    out = _empty_records(n_runs, n_records, outputs, len(system.reaction_load), quantities)
+    v0 = np.zeros_like(u0)
+    run = _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, tolerance, max_iterations,
+                  modes, formulation)
+    codes = np.zeros(n_runs, dtype=np.int64)
+
+    def one(r):
+        codes[r] = run(system, outputs, ground[r], *(o[r] for o in out))
+
+    workers = workers or os.cpu_count() or 1
+    if n_runs == 1 or workers == 1:
+        for r in range(n_runs):
+            one(r)
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(one, range(n_runs)))
+    names = ("displacement", "velocity", "acceleration", "reaction")
+    result = dict(zip(names, out))
+    result["status"] = np.array([STATUS[c] for c in codes])
+    return result
+
+
+def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, tolerance, max_iterations, modes,
+            formulation):
+    """The one-run kernel of an integrator, its constants bound."""
+    if integrator in ("newmark", "hht"):
+        a = 0.0 if integrator == "newmark" else hht_alpha
+
+        def run(system, outputs, ground, *out):
+            return implicit_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations, *out)
+        return run
+    if integrator == "central-difference":
+        def run(system, outputs, ground, *out):
+            return central_difference_run(system, outputs, ground, dt, u0, v0, *out)
+        return run
+    if integrator == "modal":
+        if formulation != "linear":
+            raise SeisframeError("analysis.integrator: 'modal' needs formulation = 'linear'")
+        omega, shapes, _ = natural_modes(model.mass_matrix, model.stiffness)
+        kept = np.ascontiguousarray(shapes[:, :modes])
+        damping = alpha * model.mass_matrix + beta * model.bending_stiffness
+        E11, E12, E13, G, H = modal_operators(kept, model.mass_matrix, damping, model.stiffness, model.load,
+                                              model.ground_influence, dt)
+        x0 = np.concatenate([kept.T @ model.mass_matrix @ u0, kept.T @ model.mass_matrix @ v0])
+
+        def run(system, outputs, ground, *out):
+            return modal_run(system, outputs, ground, kept, E11, E12, E13, G, H, x0, *out)
+        return run
+    raise SeisframeError(f"analysis.integrator: unknown integrator {integrator!r}")

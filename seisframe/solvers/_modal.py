@@ -1,0 +1,38 @@
+"""Natural modes about a state: ``K_t φ = ω² M φ``; rigid-body modes at zero frequency."""
+import numpy as np
+import scipy.linalg
+
+from ._forces import add_axial_tangent_dense
+
+__all__ = ["tangent_stiffness", "natural_modes", "RIGID_TOLERANCE"]
+
+RIGID_TOLERANCE = 1e-12
+"""A mode is rigid (zero frequency) when ``ω² < RIGID_TOLERANCE · ω²_max``."""
+
+
+def tangent_stiffness(model, formulation, u=None):
+    """K_b + the axial tangent, N/m: at the reference (`linear`) or at the state u (`ancf`)."""
+    if formulation == "linear" or u is None:
+        return model.stiffness
+    out = model.bending_stiffness.copy()
+    add_axial_tangent_dense(u, model.element_position_index, model.element_chord, model.element_length,
+                            model.element_axial_rigidity, 1.0, out)
+    return out
+
+
+def natural_modes(mass, stiffness):
+    """All modes of ``K φ = ω² M φ``.
+
+    Returns
+    -------
+    omega : ndarray (n,)
+        Circular frequencies, rad/s, ascending; rigid-body modes are exactly 0.
+    shapes : ndarray (n, n)
+        Mass-normalised mode shapes, one per column.
+    rigid : int
+        Number of rigid-body (zero-frequency) modes.
+    """
+    omega2, shapes = scipy.linalg.eigh(stiffness, mass)
+    rigid_mask = omega2 < RIGID_TOLERANCE * omega2.max()
+    omega = np.sqrt(np.where(rigid_mask, 0.0, omega2))
+    return omega, shapes, int(rigid_mask.sum())

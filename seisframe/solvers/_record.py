@@ -1,0 +1,62 @@
+"""Recording one state into the preallocated output arrays (shared by every stepper)."""
+import numba
+import numpy as np
+
+from ._forces import add_axial_force
+
+__all__ = ["record_state", "mark_lost", "is_diverged", "effective_load"]
+
+_jit = numba.njit(nogil=True, cache=False)
+
+
+@_jit
+def effective_load(system, ground_acceleration, out):
+    """``out = Q − M ι a_g``, N."""
+    for i in range(out.shape[0]):
+        out[i] = system.load[i] - system.ground_influence[i] * ground_acceleration
+
+
+@_jit
+def record_state(system, outputs, k, u, v, a, ground_acceleration, displacement, velocity, acceleration,
+                 reaction):
+    """Write state k: relative u (m), v (m/s), absolute acceleration (m/s^2), support forces (N).
+
+    Output arrays of zero width are skipped; ``reaction`` rows follow the model's reaction rows.
+    """
+    index = outputs.index
+    for j in range(index.shape[0]):
+        i = index[j]
+        if displacement.shape[1]:
+            displacement[k, j] = u[i] if i >= 0 else 0.0
+        if velocity.shape[1]:
+            velocity[k, j] = v[i] if i >= 0 else 0.0
+        if acceleration.shape[1]:
+            acceleration[k, j] = (a[i] if i >= 0 else 0.0) + outputs.ground[j] * ground_acceleration
+    rows = reaction.shape[1]
+    if rows == 0:
+        return
+    for r in range(rows):
+        total = system.reaction_ground[r] * ground_acceleration - system.reaction_load[r]
+        for i in range(u.shape[0]):
+            total += (system.reaction_mass[r, i] * a[i] + system.reaction_damping[r, i] * v[i]
+                      + system.reaction_stiffness[r, i] * u[i])
+        reaction[k, r] = total
+    if system.nonlinear:
+        add_axial_force(u, system.position_index, system.reaction_index, system.chord, system.length,
+                        system.rigidity, reaction[k])
+
+
+@_jit
+def mark_lost(k, displacement, velocity, acceleration, reaction):
+    """Fill the records from k on with NaN: the run stopped there."""
+    for out in (displacement, velocity, acceleration, reaction):
+        out[k:] = np.nan
+
+
+@_jit
+def is_diverged(u, limit):
+    """True when u holds a non-finite value or one beyond ``limit``."""
+    for i in range(u.shape[0]):
+        if not (abs(u[i]) <= limit):
+            return True
+    return False

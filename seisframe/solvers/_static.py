@@ -1,0 +1,79 @@
+"""Static equilibrium ``K_b u + F_ax(u) = λ Q`` by Newton's method with load stepping."""
+import numba
+import numpy as np
+
+from ._forces import add_axial_tangent_band, internal_force
+from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve
+
+__all__ = ["static_solve"]
+
+
+@numba.njit(nogil=True, cache=False)
+def _newton(system, u, factor, tolerance, max_iterations, residual, delta, jacobian):
+    """Newton iterations on ``f(u) = factor Q`` from u (updated in place); True once converged."""
+    n = u.shape[0]
+    for _ in range(max_iterations):
+        internal_force(u, system.stiffness, system.nonlinear, system.position_index, system.chord,
+                       system.length, system.rigidity, residual)
+        scale = 1e-300
+        for i in range(n):
+            scale = max(scale, abs(residual[i]), abs(factor * system.load[i]))
+            residual[i] -= factor * system.load[i]
+        worst = 0.0
+        for i in range(n):
+            worst = max(worst, abs(residual[i]))
+        if worst <= tolerance * scale + system.force_floor:
+            return True
+        band_add(system.stiffness, 1.0, system.stiffness, 0.0, jacobian)
+        if system.nonlinear:
+            add_axial_tangent_band(u, system.position_index, system.chord, system.length, system.rigidity,
+                                   1.0, jacobian)
+        if not band_ldlt_factor(jacobian, jacobian):
+            return False
+        band_ldlt_solve(jacobian, residual, delta)
+        for i in range(n):
+            u[i] -= delta[i]
+            if not np.isfinite(u[i]):
+                return False
+    return False
+
+
+@numba.njit(nogil=True, cache=False)
+def static_solve(system, load_steps, tolerance, max_iterations, out):
+    """Equilibrium under the full load Q, reached in ``load_steps`` increments, halved on failure.
+
+    Parameters
+    ----------
+    system : System
+        The frame's arrays (M and C unused).
+    load_steps : int
+        Equal load increments to start with.
+    tolerance : float
+        Newton stops when the residual is below tolerance times the force level.
+    max_iterations : int
+        Newton iterations per increment.
+    out : ndarray (n,)
+        The displacement at equilibrium, m; the start is 0.
+
+    Returns
+    -------
+    bool
+        True once the full load is carried; False if the increment had to be halved 20 times.
+    """
+    n = out.shape[0]
+    out[:] = 0.0
+    trial, residual, delta = np.empty(n), np.empty(n), np.empty(n)
+    jacobian = np.empty_like(system.stiffness)
+    reached, increment, halvings = 0.0, 1.0 / load_steps, 0
+    while reached < 1.0 - 1e-12:
+        step = min(increment, 1.0 - reached)
+        trial[:] = out
+        if _newton(system, trial, reached + step, tolerance, max_iterations, residual, delta, jacobian):
+            out[:] = trial
+            reached += step
+        else:
+            halvings += 1
+            if halvings > 20:
+                return False
+            increment = step / 2.0
+    return True

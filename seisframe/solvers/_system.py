@@ -1,0 +1,76 @@
+"""The plain arrays a stepper kernel needs, gathered from a model, a formulation and a damping."""
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+from ._linalg import half_bandwidth, to_band
+
+__all__ = ["System", "make_system", "Outputs", "make_outputs"]
+
+System = namedtuple("System", [
+    "mass", "damping", "stiffness", "nonlinear", "position_index", "chord", "length", "rigidity",
+    "load", "ground_influence", "reaction_mass", "reaction_damping", "reaction_stiffness",
+    "reaction_index", "reaction_ground", "reaction_load", "divergence_limit", "force_floor",
+])
+System.__doc__ = """Arrays of one frame for the kernels: bands (b+1, n) of M (kg), C (N s/m) and K
+(N/m: K_b for `ancf`, K_b + K_ax(q0) for `linear`), the element table for the axial force, Q (N), M ι
+(kg), the rows that give the support reactions, the displacement beyond which a run diverged (m) and
+the force below which a residual is rounding (N: the chord strain is known to ~1e-16, times EA)."""
+
+Outputs = namedtuple("Outputs", ["index", "ground", "every"])
+Outputs.__doc__ = """What a kernel records: the free index of each output coordinate (−1: fixed), 1
+where its absolute acceleration includes a_g (the x ones), and the step between records."""
+
+
+def _band(matrix, bandwidth):
+    out = np.zeros((bandwidth + 1, matrix.shape[0]))
+    to_band(np.ascontiguousarray(matrix), bandwidth, out)
+    return out
+
+
+def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
+    """Gather the kernel arrays of a model.
+
+    Parameters
+    ----------
+    model : seisframe.model.Model
+    formulation : {"ancf", "linear"}
+    alpha, beta : float
+        Rayleigh coefficients of ``C = αM + βK_b``, 1/s and s.
+    """
+    nonlinear = formulation == "ancf"
+    stiffness = model.bending_stiffness if nonlinear else model.stiffness
+    damping = alpha * model.mass_matrix + beta * model.bending_stiffness
+    bandwidth = max(half_bandwidth(m) for m in (model.mass_matrix, model.bending_stiffness, model.axial_stiffness))
+    reaction_stiffness = model.reaction_bending if nonlinear else model.reaction_bending + model.reaction_axial
+    size = max(np.ptp(model.node_position, axis=0).max(), 1.0)
+    return System(
+        mass=_band(model.mass_matrix, bandwidth),
+        damping=_band(damping, bandwidth),
+        stiffness=_band(stiffness, bandwidth),
+        nonlinear=nonlinear,
+        position_index=model.element_position_index,
+        chord=model.element_chord,
+        length=model.element_length,
+        rigidity=model.element_axial_rigidity,
+        load=model.load.copy(),
+        ground_influence=model.ground_influence.copy(),
+        reaction_mass=np.ascontiguousarray(model.reaction_mass),
+        reaction_damping=np.ascontiguousarray(alpha * model.reaction_mass + beta * model.reaction_bending),
+        reaction_stiffness=np.ascontiguousarray(reaction_stiffness),
+        reaction_index=model.element_reaction_index,
+        reaction_ground=model.reaction_ground.copy(),
+        reaction_load=model.reaction_load.copy(),
+        divergence_limit=1e3 * size,
+        force_floor=64 * np.finfo(float).eps * model.element_axial_rigidity.max(),
+    )
+
+
+def make_outputs(model, nodes, every=1) -> Outputs:
+    """The output coordinates of the named mesh nodes, x then y for each."""
+    rows = [model.node_names.index(n) for n in nodes]
+    index = model.node_index[rows].reshape(-1).astype(np.int64)
+    ground = np.tile([1.0, 0.0], len(rows))
+    return Outputs(index=np.ascontiguousarray(index), ground=ground, every=int(every))
