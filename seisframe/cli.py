@@ -1,0 +1,97 @@
+"""The command line: ``seisframe run | check``."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+
+from ._errors import SeisframeError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, help="Seismic parametric studies of planar frames.")
+
+
+def _fail(error: SeisframeError):
+    typer.echo(f"seisframe: error: {error}", err=True)
+    raise typer.Exit(code=1)
+
+
+@app.command()
+def run(
+    campaign: Path = typer.Argument(..., help="The campaign file (TOML)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Result file (default: [output] path)."),
+    force: bool = typer.Option(False, "--force", help="Run central difference above its critical step."),
+    quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar."),
+):
+    """Run a campaign and write its result dataset (netCDF4)."""
+    from .campaign import run_campaign
+    from .config import load_campaign
+    from .store import build_dataset, write_dataset
+
+    try:
+        cf = load_campaign(campaign)
+        target = output if output is not None else cf.resolve(cf.campaign.output.path)
+        bar = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(cf.variants), unit="run set", file=sys.stderr)
+
+        def progress(done, total):
+            if bar is not None:
+                bar.total = total
+                bar.update(done - bar.n)
+
+        result = run_campaign(cf, force=force, progress=progress)
+        if bar is not None:
+            bar.close()
+        written = write_dataset(build_dataset(result), target)
+    except SeisframeError as error:
+        _fail(error)
+    status = result.get("status")
+    summary = ""
+    if status is not None:
+        values, counts = np.unique(status.astype(str), return_counts=True)
+        summary = ", ".join(f"{c} {v}" for v, c in zip(values, counts))
+    typer.echo(f"wrote {written}" + (f" ({summary})" if summary else ""))
+
+
+@app.command()
+def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")):
+    """Validate a campaign file and print its model: nodes, elements, coordinates, frequencies."""
+    from .campaign import prepare_variant
+    from .config import load_campaign
+    from .solvers import critical_step
+
+    try:
+        cf = load_campaign(campaign)
+        typer.echo(f"{cf.path.name}: {cf.campaign.title or '(untitled)'}")
+        typer.echo(f"{len(cf.variants)} variant(s), {len(cf.campaign.records)} record(s), "
+                   f"analysis {cf.campaign.analysis.type} / {cf.campaign.analysis.formulation} / "
+                   f"{cf.campaign.analysis.integrator}")
+        for i, cv in enumerate(cf.variants):
+            v = prepare_variant(cv)
+            m = v.model
+            n_full = len(m.reference)
+            label = ", ".join(f"{k} = {val}" for k, val in zip(cf.variant_keys, cf.variant_values[i]))
+            typer.echo(f"variant {i}{': ' + label if label else ''}")
+            typer.echo(f"  nodes {len(m.node_names)} ({m.n_frame_nodes} named), elements {m.n_elements}, "
+                       f"coordinates {m.n_coordinates} free of {n_full}")
+            hz = v.omega[: cv.analysis.modes] / (2 * np.pi)
+            typer.echo("  frequencies (Hz): " + " ".join(f"{f:.4g}" for f in hz)
+                       + (f"  [{v.rigid} rigid-body mode(s)]" if v.rigid else ""))
+            dt_cr = critical_step(m, cv.analysis.formulation, v.initial)
+            typer.echo(f"  critical central-difference step (undamped): {dt_cr:.3g} s")
+    except SeisframeError as error:
+        _fail(error)
+
+
+def main():
+    """Entry point of the console script."""
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,155 @@
+"""The result dataset of FORMATS.md, built from the campaign's arrays and written atomically."""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from .._errors import SeisframeError
+
+__all__ = ["build_dataset", "write_dataset"]
+
+RUN = ("variant", "damping", "scale", "record")
+HISTORY = {
+    "displacement": ("m", "displacement relative to the ground"),
+    "velocity": ("m/s", "velocity relative to the ground"),
+    "acceleration": ("m/s^2", "absolute acceleration"),
+    "reaction": ("N", "support reaction force"),
+}
+
+
+def _variant_coords(result, n_var):
+    coords = {"variant": ("variant", np.arange(n_var))}
+    for k, key in enumerate(result["variant_keys"]):
+        values = [v[k] for v in result["variant_values"]]
+        coords[key] = ("variant", np.array(values, dtype=object if isinstance(values[0], str) else None))
+    return coords
+
+
+def _attrs(result):
+    a = result["analysis"]
+    return {
+        "seisframe_version": __version__,
+        "campaign": result["campaign_text"],
+        "analysis_type": a.type,
+        "formulation": a.formulation,
+        "integrator": a.integrator,
+        "initial": a.initial,
+    }
+
+
+def _base(result):
+    n_var = result["frequency"].shape[0]
+    ds = xr.Dataset(coords={
+        **_variant_coords(result, n_var),
+        "node": ("node", np.array(result["nodes"], dtype=object)),
+        "axis": ("axis", np.array(["x", "y"], dtype=object)),
+        "mode": ("mode", np.arange(1, result["frequency"].shape[1] + 1)),
+    }, attrs=_attrs(result))
+    ds["frequency"] = (("variant", "mode"), result["frequency"],
+                       {"units": "Hz", "long_name": "natural frequency about the initial state (0: rigid-body mode)"})
+    return ds
+
+
+def build_dataset(result) -> xr.Dataset:
+    """The xarray dataset of one campaign's result (see FORMATS.md)."""
+    ds = _base(result)
+    if result["kind"] == "static":
+        ds["displacement"] = (("variant", "node", "axis"), result["displacement"],
+                              {"units": "m", "long_name": "static displacement under gravity and loads"})
+        ds = ds.assign_coords(support=("support", np.array(result["supports"], dtype=object)))
+        ds["reaction"] = (("variant", "support", "axis"), result["reaction"],
+                          {"units": "N", "long_name": "support reaction force"})
+        return ds
+    if result["kind"] == "modal":
+        ds["mode_shape"] = (("variant", "mode", "node", "axis"), result["mode_shape"],
+                            {"units": "1", "long_name": "mode shape, largest position component 1"})
+        ds["rigid_modes"] = (("variant",), result["rigid_modes"],
+                             {"units": "1", "long_name": "number of rigid-body (zero-frequency) modes"})
+        return ds
+    return _dynamic(ds, result)
+
+
+def _dynamic(ds, result):
+    records = result["records"]
+    every = result["every"]
+    dt = result["dt"]
+    n_t = result["n_steps"] // every + 1
+    ds.attrs["dt"] = dt
+    ds.attrs["output_every"] = every
+    ds = ds.assign_coords(
+        damping=("damping", np.asarray(result["damping_values"], dtype=float),
+                 {"long_name": "damping ratio" if result["damping_kind"] == "zeta" else "damping pair index",
+                  "units": "1"}),
+        time=("time", np.arange(n_t) * dt * every, {"units": "s", "long_name": "time"}),
+    )
+    run = ("variant", "damping", "scale", "record") if records else ("variant", "damping")
+    if records:
+        ds = ds.assign_coords(_record_coords(result))
+    squeeze = (slice(None), slice(None)) + ((0, 0) if not records else ())
+    for q, data in result["histories"].items():
+        units, long_name = HISTORY[q]
+        last = ("support", "axis") if q == "reaction" else ("node", "axis")
+        if q == "reaction":
+            ds = ds.assign_coords(support=("support", np.array(result["supports"], dtype=object)))
+        ds[q] = ((*run, "time", *last), data[squeeze], {"units": units, "long_name": long_name})
+        ds[f"peak_{q}"] = ((*run, *last), np.abs(data[squeeze]).max(axis=len(run)),
+                           {"units": units, "long_name": f"peak absolute {long_name}"})
+    ds["status"] = (run, result["status"][squeeze].astype(str),
+                    {"long_name": "run status: ok, diverged or failed"})
+    ds["rayleigh_alpha"] = (("variant", "damping"), result["rayleigh_alpha"],
+                            {"units": "1/s", "long_name": "mass-proportional Rayleigh coefficient"})
+    ds["rayleigh_beta"] = (("variant", "damping"), result["rayleigh_beta"],
+                           {"units": "s", "long_name": "bending-stiffness-proportional Rayleigh coefficient"})
+    ds["initial_displacement"] = (("variant", "node", "axis"), result["initial"],
+                                  {"units": "m", "long_name": "initial displacement (static equilibrium or 0)"})
+    if np.isfinite(result["critical_step"]).any():
+        ds["critical_step"] = (("variant",), result["critical_step"],
+                               {"units": "s", "long_name": "critical central-difference step"})
+    if records:
+        ds["scale_factor"] = (("variant", "scale", "record"), result["scale_factor"],
+                              {"units": "1", "long_name": "factor applied to the record"})
+        ground = result["scale_factor"][0][:, :, None] * result["unit_ground"][None, :, ::every]
+        ds["ground_acceleration"] = (("scale", "record", "time"), ground,
+                                     {"units": "m/s^2", "long_name": "scaled ground acceleration (variant 0's factor)"})
+    return ds
+
+
+def _record_coords(result):
+    records = result["records"]
+
+    def meta(key):
+        return np.array([str(r.metadata.get(key, "")) for r in records], dtype=object)
+
+    return {
+        "scale": ("scale", np.asarray(result["scale_values"], dtype=float), {"kind": result["scale_kind"]}),
+        "record": ("record", np.array([r.name for r in records], dtype=object)),
+        "record_file": ("record", meta("source")),
+        "record_event": ("record", meta("event")),
+        "record_station": ("record", meta("station")),
+        "record_component": ("record", meta("component")),
+        "record_dt": ("record", np.array([float(r.metadata.get("dt", r.dt)) for r in records]),
+                      {"units": "s", "long_name": "time step of the file"}),
+    }
+
+
+def write_dataset(ds: xr.Dataset, path) -> Path:
+    """Write to netCDF4 atomically: a temporary file beside the target, renamed over it when complete."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        os.close(handle)
+    except OSError as error:
+        raise SeisframeError(f"{path}: cannot write the result ({error.strerror})") from None
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
