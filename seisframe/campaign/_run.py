@@ -159,8 +159,13 @@ def _common(campaign_file, variants, nodes):
         "variant_keys": campaign_file.variant_keys,
         "variant_values": campaign_file.variant_values,
         "nodes": nodes,
+        "node_position": _node_position(variants[0].model, nodes),
         "frequency": np.array([_frequencies(v, c.analysis.modes) for v in variants]),
     }
+
+
+def _node_position(model, nodes):
+    return model.node_position[[model.node_names.index(n) for n in nodes]]
 
 
 def _same_nodes(campaign_file, variants):

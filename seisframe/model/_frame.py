@@ -51,6 +51,8 @@ class Model:
         Reference chord r_B − r_A, m.
     element_length, element_axial_rigidity : ndarray (n_el,)
         l (m) and EA (N).
+    element_nodes : ndarray (n_el, 2) of int
+        Mesh nodes A and B of each element.
     node_index : ndarray (n_nodes, 2) of int
         Free index of each node's x and y position, −1 where fixed.
     support_names : list of str
@@ -61,6 +63,8 @@ class Model:
         Rows of M, K_b and the axial tangent at q₀ of the constrained position coordinates, on the
         free columns; with ``reaction_ground`` (M ι on those rows, kg), ``reaction_load`` (N) and
         ``element_reaction_index`` (n_el, 4) they give the support forces.
+    half_bandwidth : int
+        Half-bandwidth of every matrix any state can produce (the structural pattern, not the values).
     """
 
     node_names: list
@@ -88,6 +92,7 @@ class Model:
     reaction_ground: np.ndarray
     reaction_load: np.ndarray
     n_frame_nodes: int
+    half_bandwidth: int
 
     @property
     def n_coordinates(self) -> int:
@@ -213,6 +218,7 @@ def _constrained(mesh, frame):
 def _assemble(mesh, frame):
     n = mesh.n_dof
     mass, bending, axial = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+    coupled = np.zeros((n, n), dtype=bool)  # structural pattern: what any state may couple
     load = np.zeros(n)
     for a, b, ga, gb, angle, s in mesh.elements:
         length = np.hypot(*(mesh.xy[b] - mesh.xy[a]))
@@ -221,6 +227,7 @@ def _assemble(mesh, frame):
         transform[2:4, 2:4] = _rotation(angle - mesh.group_angle[ga])
         transform[6:8, 6:8] = _rotation(angle - mesh.group_angle[gb])
         ix = np.ix_(index, index)
+        coupled[ix] = True
         mass[ix] += transform.T @ element_mass_matrix(s.rho, s.A, length) @ transform
         bending[ix] += transform.T @ element_bending_stiffness(s.E, s.I, length) @ transform
         load[index] += transform.T @ element_gravity_load(s.rho, s.A, length, frame.gravity)
@@ -231,18 +238,21 @@ def _assemble(mesh, frame):
         dx, dy = mesh.position_dof[mesh.names.index(name)]
         mass[dx, dx] += m
         mass[dy, dy] += m
+        coupled[dx, dx] = coupled[dy, dy] = True
         load[dy] -= m * frame.gravity
     for name, (fx, fy) in frame.loads.items():
         dx, dy = mesh.position_dof[mesh.names.index(name)]
         load[dx] += fx
         load[dy] += fy
-    return mass, bending, axial, load
+    return mass, bending, axial, load, coupled
 
 
-def _band_order(matrices, free):
-    pattern = sum(np.abs(m[np.ix_(free, free)]) for m in matrices) > 0
+def _band_order(coupled, free):
+    """Free coordinates in reverse Cuthill-McKee order, and the half-bandwidth that order gives."""
+    pattern = coupled[np.ix_(free, free)]
     order = reverse_cuthill_mckee(csr_matrix(pattern), symmetric_mode=True)
-    return np.asarray(free)[order]
+    rows, cols = np.nonzero(pattern[np.ix_(order, order)])
+    return np.asarray(free)[order], int(np.abs(rows - cols).max(initial=0))
 
 
 def build_model(frame, sections) -> Model:
@@ -261,7 +271,7 @@ def build_model(frame, sections) -> Model:
         For a zero-length member, two nodes at one position or a node outside every member.
     """
     mesh = _Mesh(frame, sections)
-    mass, bending, axial, load = _assemble(mesh, frame)
+    mass, bending, axial, load, coupled = _assemble(mesh, frame)
     n_full = mesh.n_dof
     reference = np.zeros(n_full)
     for node, (dx, dy) in mesh.position_dof.items():
@@ -269,7 +279,8 @@ def build_model(frame, sections) -> Model:
     for (dx, dy), angle in zip(mesh.group_dof, mesh.group_angle):
         reference[[dx, dy]] = np.cos(angle), np.sin(angle)
     fixed = _constrained(mesh, frame)
-    free = _band_order([mass, bending, axial], [i for i in range(n_full) if i not in set(fixed)])
+    fixed_set = set(fixed)
+    free, bandwidth = _band_order(coupled, [i for i in range(n_full) if i not in fixed_set])
     to_free = -np.ones(n_full, dtype=np.int64)
     to_free[free] = np.arange(len(free))
     influence_full = np.zeros(n_full)
@@ -277,7 +288,7 @@ def build_model(frame, sections) -> Model:
         influence_full[dx] = 1.0
 
     support_names = list(frame.supports)
-    rows = [d for name in support_names for d in mesh.position_dof[mesh.names.index(name)] if d in set(fixed)]
+    rows = [d for name in support_names for d in mesh.position_dof[mesh.names.index(name)] if d in fixed_set]
     to_row = -np.ones(n_full, dtype=np.int64)
     to_row[rows] = np.arange(len(rows))
     reaction_index = np.array(
@@ -318,4 +329,5 @@ def build_model(frame, sections) -> Model:
         reaction_ground=(mass @ influence_full)[rows],
         reaction_load=load[rows],
         n_frame_nodes=len(frame.nodes),
+        half_bandwidth=bandwidth,
     )

@@ -5,7 +5,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._linalg import half_bandwidth, to_band
+from ._linalg import to_band
 
 __all__ = ["System", "make_system", "Outputs", "make_outputs"]
 
@@ -43,7 +43,7 @@ def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
     nonlinear = formulation == "ancf"
     stiffness = model.bending_stiffness if nonlinear else model.stiffness
     damping = alpha * model.mass_matrix + beta * model.bending_stiffness
-    bandwidth = max(half_bandwidth(m) for m in (model.mass_matrix, model.bending_stiffness, model.axial_stiffness))
+    bandwidth = model.half_bandwidth
     reaction_stiffness = model.reaction_bending if nonlinear else model.reaction_bending + model.reaction_axial
     size = max(np.ptp(model.node_position, axis=0).max(), 1.0)
     return System(

@@ -49,6 +49,8 @@ def _base(result):
         "node": ("node", np.array(result["nodes"], dtype=object)),
         "axis": ("axis", np.array(["x", "y"], dtype=object)),
         "mode": ("mode", np.arange(1, result["frequency"].shape[1] + 1)),
+        "node_position": (("node", "axis"), result["node_position"],
+                          {"units": "m", "long_name": "reference position of the node (variant 0)"}),
     }, attrs=_attrs(result))
     ds["frequency"] = (("variant", "mode"), result["frequency"],
                        {"units": "Hz", "long_name": "natural frequency about the initial state (0: rigid-body mode)"})
@@ -97,7 +99,7 @@ def _dynamic(ds, result):
         if q == "reaction":
             ds = ds.assign_coords(support=("support", np.array(result["supports"], dtype=object)))
         ds[q] = ((*run, "time", *last), data[squeeze], {"units": units, "long_name": long_name})
-        ds[f"peak_{q}"] = ((*run, *last), np.abs(data[squeeze]).max(axis=len(run)),
+        ds[f"peak_{q}"] = ((*run, *last), np.fmax.reduce(np.abs(data[squeeze]), axis=len(run)),
                            {"units": units, "long_name": f"peak absolute {long_name}"})
     ds["status"] = (run, result["status"][squeeze].astype(str),
                     {"long_name": "run status: ok, diverged or failed"})
