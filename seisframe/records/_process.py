@@ -60,7 +60,9 @@ def baseline_correct(record, order=1):
         Polynomial degree, 0 <= order < npts (0 is `remove_mean`; default 1, a linear trend).
     """
     if int(order) != order or not 0 <= order < record.npts:
-        raise SeisframeError(f"record {record.name!r}: baseline order {order!r} is not in 0..{record.npts - 1}")
+        raise SeisframeError(
+            f"record {record.name!r}: baseline order {order!r} is not in 0..{record.npts - 1}"
+        )
     t = record.time
     trend = np.polynomial.Polynomial.fit(t, record.acceleration, int(order))(t)
     return _with(record, record.acceleration - trend)
@@ -86,7 +88,9 @@ def _filter(record, sos):
     """Zero-phase filtering by second-order sections ``sos``."""
     padlen = 3 * (2 * len(sos) + 1)
     if record.npts <= padlen:
-        raise SeisframeError(f"record {record.name!r}: {record.npts} samples are too few to filter (need > {padlen})")
+        raise SeisframeError(
+            f"record {record.name!r}: {record.npts} samples are too few to filter (need > {padlen})"
+        )
     return scipy.signal.sosfiltfilt(sos, record.acceleration, padlen=padlen)
 
 
@@ -155,7 +159,9 @@ def on_grid(record, dt, n_steps):
     """
     dt = _positive(record, "grid step", dt, "s")
     if int(n_steps) != n_steps or n_steps < 0:
-        raise SeisframeError(f"record {record.name!r}: number of steps {n_steps!r} is not a whole number >= 0")
+        raise SeisframeError(
+            f"record {record.name!r}: number of steps {n_steps!r} is not a whole number >= 0"
+        )
     t = np.arange(int(n_steps) + 1) * dt
     return np.interp(t, record.time, record.acceleration, right=0.0)
 

@@ -199,7 +199,9 @@ def _parse_at2(path, text):
     npts, dt = _at2_npts_dt(path, lines[3])
     samples = [_number(path, i, tok) for i, line in enumerate(lines[4:], 5) for tok in line.split()]
     if len(samples) != npts:
-        raise SeisframeError(f"{path}, line 4: header says NPTS={npts} but the file holds {len(samples)} samples")
+        raise SeisframeError(
+            f"{path}, line 4: header says NPTS={npts} but the file holds {len(samples)} samples"
+        )
     fields = [f.strip() for f in lines[1].split(",")]
     meta = {"dt": dt, "npts": npts, "units": "g", "format": "AT2"}
     if len(fields) >= 3:

@@ -133,8 +133,8 @@ def response_spectrum(acceleration, dt, periods, damping=0.05):
     dt : float
         Time step, s.
     periods : array_like or float
-        Natural periods, s (>= 0), a scalar or 1-D.  ``T = 0`` is the rigid oscillator: ``Sa = PGA``, ``Sd = PSV = 0``;
-        as ``T -> 0`` the computed ``Sa`` tends to the PGA.
+        Natural periods, s (>= 0), a scalar or 1-D.  ``T = 0`` is the rigid oscillator:
+        ``Sa = PGA``, ``Sd = PSV = 0``; as ``T -> 0`` the computed ``Sa`` tends to the PGA.
     damping : float, optional
         Damping ratio ``zeta >= 0`` (default 0.05).
 
@@ -165,10 +165,14 @@ def response_spectrum(acceleration, dt, periods, damping=0.05):
 def _check(acc, dt, periods, damping):
     """SeisframeError for arguments the kernels cannot take."""
     if acc.ndim != 1 or acc.size == 0 or not np.all(np.isfinite(acc)):
-        raise SeisframeError("response spectrum: acceleration must be a non-empty 1-D array of finite samples")
+        raise SeisframeError(
+            "response spectrum: acceleration must be a non-empty 1-D array of finite samples"
+        )
     if not (math.isfinite(dt) and dt > 0.0):
         raise SeisframeError(f"response spectrum: time step {dt!r} s is not positive")
     if periods.ndim != 1 or not np.all(np.isfinite(periods) & (periods >= 0.0)):
-        raise SeisframeError(f"response spectrum: periods must be finite and >= 0 s, got {periods.tolist()!r}")
+        raise SeisframeError(
+            f"response spectrum: periods must be finite and >= 0 s, got {periods.tolist()!r}"
+        )
     if not (math.isfinite(damping) and damping >= 0.0):
         raise SeisframeError(f"response spectrum: damping ratio {damping!r} is not >= 0")

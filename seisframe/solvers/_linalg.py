@@ -36,8 +36,8 @@ Dense LU
 `lu_factor` / `lu_solve` are a fallback for small non-symmetric systems: row-major ``A`` is
 overwritten by ``L`` (unit lower, below the diagonal) and ``U`` (on and above it), and ``piv``
 follows LAPACK ``dgetrf``, 0-based: row ``i`` was interchanged with row ``piv[i]``, in order
-``i = 0..n-1``.  This is the convention of `scipy.linalg.lu_factor`, so ``(A, piv)`` can be passed to
-`scipy.linalg.lu_solve` as is.
+``i = 0..n-1``.  This is the convention of `scipy.linalg.lu_factor`, so ``(A, piv)`` can be passed
+to `scipy.linalg.lu_solve` as is.
 """
 
 import math

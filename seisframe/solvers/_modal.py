@@ -6,8 +6,9 @@ from ._forces import add_axial_tangent_dense
 
 __all__ = ["tangent_stiffness", "natural_modes", "RIGID_TOLERANCE"]
 
-RIGID_TOLERANCE = 1e-12
-"""A mode is rigid (zero frequency) when ``ω² < RIGID_TOLERANCE · ω²_max``."""
+RIGID_TOLERANCE = 1e-14
+"""A mode is rigid (zero frequency) when ``ω² < RIGID_TOLERANCE · ω²_max``: rounding leaves ~1e-17 there,
+while a flexible mode of 64 elements a member is ~1e-9 (ω²_max grows as the element length^-2)."""
 
 
 def tangent_stiffness(model, formulation, u=None):
