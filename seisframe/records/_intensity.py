@@ -41,7 +41,7 @@ def intensity_measures(record):
         "pgv": float(np.max(np.abs(velocity))),
         "pgd": float(np.max(np.abs(displacement))),
         "arias": float(arias[-1]),
-        "d5_95": _significant_duration(arias, dt, 0.05, 0.95),
+        "d5_95": float(_significant_duration(arias, dt, 0.05, 0.95)),
         "cav": float(np.sum(np.abs(a[1:]) + np.abs(a[:-1])) * 0.5 * dt),
     }
 

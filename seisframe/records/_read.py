@@ -138,33 +138,32 @@ def read_record(path, *, name=None, units=None, channel=None):
     raw = path.read_bytes()
     if not raw.strip():
         raise SeisframeError(f"{path}: file is empty")
-    factor = None if units is None else _unit_factor(path, units)
-    name = path.stem if name is None else name
+    unit = None if units is None else _unit(path, units)
     text = _as_text(raw)
     if path.suffix.lower() == ".at2" or (text is not None and text.lstrip().startswith("PEER")):
-        if factor is not None and factor != STANDARD_GRAVITY:
+        if unit is not None and unit != "g":
             raise SeisframeError(f"{path}: an AT2 file is in units of g, not {units!r}")
         dt, samples, meta = _parse_at2(path, raw.decode("latin-1"))
-        factor = STANDARD_GRAVITY
     elif text is not None and _looks_two_column(text):
-        if factor is None:
+        if unit is None:
             raise SeisframeError(f"{path}: a two-column text file does not say its units: give units")
         dt, samples, meta = _parse_two_column(path, text)
-        meta["units"] = _CANONICAL[units.strip().lower()]
+        meta["units"] = unit
     else:
-        dt, samples, meta, factor = _read_obspy(path, units, factor, channel)
+        dt, samples, meta = _read_obspy(path, unit, channel)
     meta = {"event": "", "station": "", "component": "", **meta, "source": str(path)}
-    return Record(name=name, dt=dt, acceleration=samples * factor, metadata=meta)
+    acceleration = samples * UNITS[meta["units"]]
+    return Record(name=path.stem if name is None else name, dt=dt, acceleration=acceleration, metadata=meta)
 
 
-def _unit_factor(path, units):
-    """m/s^2 per unit of ``units``; error naming the value when unknown."""
+def _unit(path, units):
+    """The canonical name (``g``, ``m/s2``, ``gal``) of ``units``; error naming it when unknown."""
     key = str(units).strip().lower()
     if key not in UNITS:
         raise SeisframeError(
             f"{path}: unknown units {units!r} (expected one of {', '.join(sorted(UNITS))})"
         )
-    return UNITS[key]
+    return _CANONICAL[key]
 
 
 def _as_text(raw):
@@ -287,8 +286,8 @@ def _parse_two_column(path, text):
     return dt, np.array(samples), {"dt": dt, "npts": times.size, "format": "text"}
 
 
-def _read_obspy(path, units, factor, channel):
-    """``(dt, counts * calib, metadata, factor)`` of the one trace an ObsPy file gives."""
+def _read_obspy(path, unit, channel):
+    """``(dt, counts * calib, metadata)`` of the one trace an ObsPy file gives."""
     import obspy  # import on use: it takes a second
 
     with warnings.catch_warnings(record=True) as caught:  # what ObsPy's format probing says
@@ -304,10 +303,10 @@ def _read_obspy(path, units, factor, channel):
         warnings.warn(warning.message, warning.category, stacklevel=3)
     trace = _pick_trace(path, stream, channel)
     fmt = str(trace.stats.get("_format", ""))
-    if factor is None:
+    if unit is None:
         if fmt not in _CALIBRATED_FORMATS:
             raise SeisframeError(f"{path}: the {fmt or 'ObsPy'} file does not say its units: give units")
-        units, factor = "m/s2", 1.0
+        unit = "m/s2"
     samples = np.asarray(trace.data, dtype=np.float64) * float(trace.stats.calib)
     if not np.all(np.isfinite(samples)):
         k = int(np.argmin(np.isfinite(samples)))
@@ -318,10 +317,10 @@ def _read_obspy(path, units, factor, channel):
         "component": str(trace.stats.channel),
         "dt": float(trace.stats.delta),
         "npts": int(trace.stats.npts),
-        "units": _CANONICAL[units.strip().lower()],
+        "units": unit,
         "format": fmt,
     }
-    return float(trace.stats.delta), samples, meta, factor
+    return float(trace.stats.delta), samples, meta
 
 
 def _pick_trace(path, stream, channel):

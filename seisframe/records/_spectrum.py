@@ -145,7 +145,7 @@ def response_spectrum(acceleration, dt, periods, damping=0.05):
         1-D, one entry per period.
     """
     acc = np.ascontiguousarray(acceleration, dtype=np.float64)
-    periods = np.atleast_1d(np.asarray(periods, dtype=np.float64))
+    periods = np.array(periods, dtype=np.float64, ndmin=1)
     dt, damping = float(dt), float(damping)
     _check(acc, dt, periods, damping)
     with np.errstate(divide="ignore", over="ignore"):
