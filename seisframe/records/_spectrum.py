@@ -16,16 +16,17 @@ over periods with ``prange``.  Both run as plain Python under ``NUMBA_DISABLE_JI
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from seisframe._errors import SeisframeError
+from .._jit import jit
 
 __all__ = ["response_spectrum", "peak_displacement"]
 
 _TAYLOR_TERMS = 16  # with the argument scaled to norm <= 1/2: truncation below 1e-19
 
 
-@njit(nogil=True, cache=False)
+@jit
 def _matmul4(a, b, out):
     """``out = a @ b`` for 4x4 arrays (``out`` distinct from ``a`` and ``b``)."""
     for i in range(4):
@@ -36,7 +37,7 @@ def _matmul4(a, b, out):
             out[i, j] = s
 
 
-@njit(nogil=True, cache=False)
+@jit
 def _step_exponential(tau, zeta, out):
     """``out = expm(tau * N)``, ``N`` the scaled oscillator augmented with a linear input.
 
@@ -76,7 +77,7 @@ def _step_exponential(tau, zeta, out):
                 out[i, j] = tmp[i, j]
 
 
-@njit(nogil=True, cache=False)
+@jit
 def peak_displacement(acceleration, dt, omega, zeta, out):
     """Peak relative displacement of one oscillator under a piecewise-linear ground acceleration.
 
@@ -115,7 +116,7 @@ def peak_displacement(acceleration, dt, omega, zeta, out):
     out[0] = peak / omega
 
 
-@njit(nogil=True, parallel=True, cache=False)
+@jit(parallel=True)
 def _peak_displacements(acceleration, dt, omegas, zeta, out):
     """`peak_displacement` for each ``omegas[j]`` into ``out[j]``, in parallel over ``j``."""
     for j in prange(omegas.size):

@@ -5,18 +5,18 @@
 Second order; stable for ``Δt < 2/ω_max`` (undamped), where the axial modes set ω_max. The caller
 refuses a larger step unless the user forces it (`critical_step`).
 """
-import numba
 import numpy as np
 
 from ._forces import internal_force
 from ._implicit import DIVERGED, FAILED, OK, initial_acceleration
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec_add
 from ._record import effective_load, is_diverged, mark_lost, record_state
+from .._jit import jit
 
 __all__ = ["central_difference_run"]
 
 
-@numba.njit(nogil=True, cache=False)
+@jit
 def central_difference_run(system, outputs, ground_acceleration, dt, u0, v0, displacement, velocity,
                            acceleration, reaction):
     """One dynamic run by central difference; arguments and return code as `implicit_run`."""

@@ -11,13 +11,14 @@ import numba
 import numpy as np
 
 from ._linalg import band_matvec
+from .._jit import jit
 
 __all__ = ["add_axial_force", "add_axial_tangent_band", "add_axial_tangent_dense", "internal_force"]
 
-_jit = numba.njit(nogil=True, cache=False)
 
 
-@_jit
+
+@jit
 def _chord(u, index, chord, e):
     """Current chord r_B − r_A of element e, m (displacement of a fixed coordinate is 0)."""
     d0 = chord[e, 0]
@@ -33,7 +34,7 @@ def _chord(u, index, chord, e):
     return d0, d1
 
 
-@_jit
+@jit
 def add_axial_force(u, position_index, target_index, chord, length, rigidity, out):
     """Add the axial force of every element to ``out`` (N).
 
@@ -69,12 +70,12 @@ def add_axial_force(u, position_index, target_index, chord, length, rigidity, ou
             out[target_index[e, 3]] += f1
 
 
-@_jit
+@jit
 def _block2():
     return np.empty((2, 2))
 
 
-@_jit
+@jit
 def _tangent_block(u, position_index, chord, length, rigidity, e, block):
     """The 2x2 axial tangent ``(EA/l) n nᵀ + (EA ε / l_d)(I − n nᵀ)`` of element e into block."""
     d0, d1 = _chord(u, position_index, chord, e)
@@ -89,7 +90,7 @@ def _tangent_block(u, position_index, chord, length, rigidity, e, block):
     block[1, 1] = along * n1 * n1 + across * (1.0 - n1 * n1)
 
 
-@_jit
+@jit
 def add_axial_tangent_dense(u, position_index, chord, length, rigidity, scale, out):
     """Add ``scale`` times the axial tangent stiffness (N/m) to the dense matrix ``out``."""
     k = _block2()
@@ -107,7 +108,7 @@ def add_axial_tangent_dense(u, position_index, chord, length, rigidity, scale, o
                 out[i, j] += scale * sign * k[a % 2, b % 2]
 
 
-@_jit
+@jit
 def add_axial_tangent_band(u, position_index, chord, length, rigidity, scale, band):
     """Add ``scale`` times the axial tangent stiffness (N/m) to a symmetric upper band matrix."""
     k = _block2()
@@ -126,7 +127,7 @@ def add_axial_tangent_band(u, position_index, chord, length, rigidity, scale, ba
                 band[j - i, i] += scale * sign * k[a % 2, b % 2]
 
 
-@_jit
+@jit
 def internal_force(u, stiffness_band, nonlinear, position_index, chord, length, rigidity, out):
     """``out = K u (+ F_ax(u) when nonlinear)``, N."""
     band_matvec(stiffness_band, u, out)

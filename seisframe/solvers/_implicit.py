@@ -7,12 +7,12 @@ HHT-α (Hilber, Hughes, Taylor 1977), α in [−1/3, 0], ``γ = 1/2 − α``, ``
 α = 0 is Newmark's average acceleration (trapezoidal) rule: second order, no numerical damping;
 α < 0 damps the high (axial, slope-stretch) modes and stays second order.
 """
-import numba
 import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
 from ._record import effective_load, is_diverged, mark_lost, record_state
+from .._jit import jit
 
 __all__ = ["hht_parameters", "implicit_run", "initial_acceleration"]
 
@@ -24,16 +24,16 @@ def hht_parameters(alpha):
     return 0.5 - alpha, 0.25 * (1.0 - alpha) ** 2
 
 
-_jit = numba.njit(nogil=True, cache=False)
 
 
-@_jit
+
+@jit
 def _force(system, u, out):
     internal_force(u, system.stiffness, system.nonlinear, system.position_index, system.chord, system.length,
                    system.rigidity, out)
 
 
-@_jit
+@jit
 def initial_acceleration(system, u, v, ground_acceleration, out):
     """Solve ``M a = Q − M ι a_g − C v − f(u)`` for the starting acceleration a (m/s^2). False if M is singular."""
     n = u.shape[0]
@@ -51,7 +51,7 @@ def initial_acceleration(system, u, v, ground_acceleration, out):
     return True
 
 
-@_jit
+@jit
 def _jacobian(system, u, c_mass, c_damping, c_stiffness, out):
     """``out = c_mass M + c_damping C + c_stiffness K_t(u)`` in band storage, then LDLᵀ in place."""
     band_add(system.mass, c_mass, system.damping, c_damping, out)
@@ -62,7 +62,7 @@ def _jacobian(system, u, c_mass, c_damping, c_stiffness, out):
     return band_ldlt_factor(out, out)
 
 
-@_jit
+@jit
 def _norm(x):
     m = 0.0
     for i in range(x.shape[0]):
@@ -70,7 +70,7 @@ def _norm(x):
     return m
 
 
-@_jit
+@jit
 def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations,
                  displacement, velocity, acceleration, reaction):
     """One dynamic run by HHT-α (α = 0: Newmark average acceleration).

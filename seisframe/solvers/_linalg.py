@@ -42,8 +42,8 @@ to `scipy.linalg.lu_solve` as is.
 
 import math
 
-import numba
 import numpy as np
+from .._jit import jit
 
 __all__ = [
     "band_add",
@@ -92,7 +92,7 @@ def half_bandwidth(A):
     return int(np.max(np.abs(rows - cols)))
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def to_band(A, b, out):
     """Copy the band of a dense symmetric matrix into band storage.
 
@@ -126,7 +126,7 @@ def to_band(A, b, out):
             out[k, i] = 0.0
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def from_band(band, out):
     """Expand band storage into a dense symmetric matrix (for tests and debugging).
 
@@ -156,7 +156,7 @@ def from_band(band, out):
             out[i + k, i] = v
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def band_matvec(band, x, out):
     """Symmetric banded matrix-vector product ``out = A @ x``.
 
@@ -190,7 +190,7 @@ def band_matvec(band, x, out):
             out[i + k] += band[k, i] * x[i]
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def band_matvec_add(band, x, scale, out):
     """Accumulate a scaled symmetric banded product, ``out += scale * (A @ x)``.
 
@@ -228,7 +228,7 @@ def band_matvec_add(band, x, scale, out):
             out[i + k] += band[k, i] * (scale * x[i])
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def band_ldlt_factor(band, out):
     """LDL^T factorisation, without pivoting, of a symmetric banded matrix.
 
@@ -281,7 +281,7 @@ def band_ldlt_factor(band, out):
     return True
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def band_ldlt_solve(factor, rhs, out):
     """Solve ``A x = rhs`` with the factor from `band_ldlt_factor`.
 
@@ -318,7 +318,7 @@ def band_ldlt_solve(factor, rhs, out):
         out[i] = s
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def band_add(band_a, scale_a, band_b, scale_b, out):
     """Linear combination of two band matrices, ``out = scale_a * A + scale_b * B``.
 
@@ -347,7 +347,7 @@ def band_add(band_a, scale_a, band_b, scale_b, out):
             out[k, i] = scale_a * band_a[k, i] + scale_b * band_b[k, i]
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def lu_factor(A, piv):
     """In-place LU factorisation with partial (row) pivoting of a small dense matrix.
 
@@ -402,7 +402,7 @@ def lu_factor(A, piv):
     return True
 
 
-@numba.njit(nogil=True, cache=False, fastmath=False)
+@jit
 def lu_solve(LU, piv, b, out):
     """Solve ``A x = b`` with the factor from `lu_factor`.
 

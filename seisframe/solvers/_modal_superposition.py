@@ -10,11 +10,11 @@ With a_g linear within a step (as records are), the step is exact (the Nigam-Jen
 coupled system): ``x₊ = E₁₁ x + E₁₂ p + E₁₃ (p₊ − p)/Δt`` with E the exponential of
 ``[[A, B, 0], [0, 0, I], [0, 0, 0]] Δt``. The only error is the truncation to m modes.
 """
-import numba
 import numpy as np
 from scipy.linalg import expm
 
 from ._record import is_diverged, record_state
+from .._jit import jit
 
 __all__ = ["modal_operators", "modal_run"]
 
@@ -58,7 +58,7 @@ def modal_operators(modes, mass, damping, stiffness, load, ground_influence, dt)
             np.ascontiguousarray(A[m:]), np.ascontiguousarray(B[m:]))
 
 
-@numba.njit(nogil=True, cache=False)
+@jit
 def modal_run(system, outputs, ground_acceleration, modes, E11, E12, E13, G, H, x0, displacement, velocity,
               acceleration, reaction):
     """One dynamic run by exact modal stepping; records and return code as `implicit_run`."""

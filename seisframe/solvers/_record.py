@@ -1,22 +1,22 @@
 """Recording one state into the preallocated output arrays (shared by every stepper)."""
-import numba
 import numpy as np
 
 from ._forces import add_axial_force
+from .._jit import jit
 
 __all__ = ["record_state", "mark_lost", "is_diverged", "effective_load"]
 
-_jit = numba.njit(nogil=True, cache=False)
 
 
-@_jit
+
+@jit
 def effective_load(system, ground_acceleration, out):
     """``out = Q − M ι a_g``, N."""
     for i in range(out.shape[0]):
         out[i] = system.load[i] - system.ground_influence[i] * ground_acceleration
 
 
-@_jit
+@jit
 def record_state(system, outputs, k, u, v, a, ground_acceleration, displacement, velocity, acceleration,
                  reaction):
     """Write state k: relative u (m), v (m/s), absolute acceleration (m/s^2), support forces (N).
@@ -46,14 +46,14 @@ def record_state(system, outputs, k, u, v, a, ground_acceleration, displacement,
                         system.rigidity, reaction[k])
 
 
-@_jit
+@jit
 def mark_lost(k, displacement, velocity, acceleration, reaction):
     """Fill the records from k on with NaN: the run stopped there."""
     for out in (displacement, velocity, acceleration, reaction):
         out[k:] = np.nan
 
 
-@_jit
+@jit
 def is_diverged(u, limit):
     """True when u holds a non-finite value or one beyond ``limit``."""
     for i in range(u.shape[0]):

@@ -1,14 +1,14 @@
 """Static equilibrium ``K_b u + F_ax(u) = λ Q`` by Newton's method with load stepping."""
-import numba
 import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve
+from .._jit import jit
 
 __all__ = ["static_solve"]
 
 
-@numba.njit(nogil=True, cache=False)
+@jit
 def _newton(system, u, factor, tolerance, max_iterations, residual, delta, jacobian):
     """Newton iterations on ``f(u) = factor Q`` from u (updated in place); True once converged."""
     n = u.shape[0]
@@ -38,7 +38,7 @@ def _newton(system, u, factor, tolerance, max_iterations, residual, delta, jacob
     return False
 
 
-@numba.njit(nogil=True, cache=False)
+@jit
 def static_solve(system, load_steps, tolerance, max_iterations, out):
     """Equilibrium under the full load Q, reached in ``load_steps`` increments, halved on failure.
 
