@@ -7,7 +7,6 @@ For the `linear` formulation ``K`` already holds the axial tangent at the refere
 """
 import math
 
-import numba
 import numpy as np
 
 from ._linalg import band_matvec
