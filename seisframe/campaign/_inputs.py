@@ -1,4 +1,4 @@
-"""The ground motions of a campaign: records read once, time-scaled, put on the analysis grid."""
+"""The ground motions of a campaign: records read once, processed, time-scaled, put on the analysis grid."""
 from __future__ import annotations
 
 import math
@@ -6,17 +6,55 @@ import math
 import numpy as np
 
 from .._errors import SeisframeError
-from ..records import factor_to_pga, factor_to_sa, on_grid, read_record, resample, time_scale
+from ..records import (bandpass, baseline_correct, factor_to_pga, factor_to_sa, intensity_measures, on_grid,
+                       read_record, remove_mean, resample, response_spectrum, taper, time_scale)
 
-__all__ = ["read_inputs", "time_grid", "unit_ground", "scale_factors"]
+__all__ = ["read_inputs", "processing_note", "time_grid", "unit_ground", "scale_factors", "input_measures",
+           "DEFAULT_SPECTRUM_PERIODS"]
+
+DEFAULT_SPECTRUM_PERIODS = np.geomspace(0.01, 10.0, 100)
+"""Periods of the stored response spectrum, s, unless [output] spectrum_periods says otherwise."""
+
+
+def _process(record, processing):
+    """Apply the [processing] steps, in their documented order."""
+    if processing.remove_mean:
+        record = remove_mean(record)
+    if processing.baseline is not None:
+        record = baseline_correct(record, processing.baseline)
+    if processing.taper > 0:
+        record = taper(record, processing.taper)
+    if processing.bandpass is not None:
+        record = bandpass(record, *processing.bandpass, order=processing.filter_order)
+    return record
+
+
+def processing_note(processing, time_factor):
+    """One line that says what was done to every record (kept in the result's attributes)."""
+    steps = []
+    if processing.remove_mean:
+        steps.append("mean removed")
+    if processing.baseline is not None:
+        steps.append(f"baseline of degree {processing.baseline} removed")
+    if processing.taper > 0:
+        steps.append(f"cosine taper of {processing.taper:g} at each end")
+    if processing.bandpass is not None:
+        low, high = processing.bandpass
+        steps.append(f"band-pass {low:g}-{high:g} Hz (zero-phase Butterworth, order {processing.filter_order})")
+    if time_factor != 1.0:
+        steps.append(f"time axis x {time_factor:g}")
+    steps.append("resampled to the analysis step (anti-aliased going down)" if processing.resample
+                 else "linearly interpolated to the analysis step")
+    return "; ".join(steps)
 
 
 def read_inputs(campaign_file):
-    """The campaign's records (m/s^2), with the time-axis factor of [scale] applied."""
+    """The campaign's records (m/s^2): read, processed as [processing] says, time-scaled by [scale] time."""
     c = campaign_file.campaign
     out = []
-    for i, spec in enumerate(c.records):
+    for spec in c.records:
         record = read_record(campaign_file.resolve(spec.file), name=spec.name, units=spec.units, channel=spec.channel)
+        record = _process(record, c.processing)
         out.append(time_scale(record, c.scale.time) if c.scale.time != 1.0 else record)
     return out
 
@@ -36,11 +74,12 @@ def time_grid(analysis, records):
     return dt, n_steps
 
 
-def unit_ground(records, dt, n_steps):
-    """Each record at t = k dt (k = 0..n_steps), anti-alias resampled when dt is coarser, unscaled."""
+def unit_ground(records, dt, n_steps, anti_alias=True):
+    """Each record at t = k dt (k = 0..n_steps), unscaled; resampled with an anti-alias filter when dt
+    is coarser than the record's step (and `anti_alias`), then interpolated linearly; 0 after its end."""
     out = np.zeros((len(records), n_steps + 1))
     for i, record in enumerate(records):
-        source = resample(record, dt) if dt > record.dt * (1 + 1e-9) else record
+        source = resample(record, dt) if anti_alias and dt > record.dt * (1 + 1e-9) else record
         out[i] = on_grid(source, dt, n_steps)
     return out
 
@@ -69,3 +108,12 @@ def scale_factors(scale, records, first_period):
                     raise SeisframeError("scale.period: the frame has no flexible mode; give period")
                 out[i, j] = factor_to_sa(record, target, period)
     return out
+
+
+def input_measures(records, periods):
+    """Intensity measures (dict of name → (n_record,)) and 5 % spectra (n_record, n_period, m/s^2) of
+    the unscaled inputs: what each record is before the scale axis multiplies it."""
+    measures = [intensity_measures(r) for r in records]
+    table = {k: np.array([m[k] for m in measures]) for k in measures[0]} if measures else {}
+    spectra = np.array([response_spectrum(r.acceleration, r.dt, periods)["sa"] for r in records])
+    return table, spectra

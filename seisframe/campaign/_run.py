@@ -9,7 +9,8 @@ from .._errors import SeisframeError
 from ..model import build_model
 from ..solvers import (critical_step, equilibrium, make_outputs, natural_modes, rayleigh_coefficients, run_many,
                        tangent_stiffness)
-from ._inputs import read_inputs, scale_factors, time_grid, unit_ground
+from ._inputs import (DEFAULT_SPECTRUM_PERIODS, input_measures, processing_note, read_inputs, scale_factors,
+                      time_grid, unit_ground)
 
 __all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "run_campaign"]
 
@@ -217,7 +218,7 @@ def _run_dynamic(campaign_file, force, progress, workers):
     a = c.analysis
     records = read_inputs(campaign_file)
     dt, n_steps = time_grid(a, records)
-    unit = unit_ground(records, dt, n_steps) if records else np.zeros((1, n_steps + 1))
+    unit = unit_ground(records, dt, n_steps, c.processing.resample) if records else np.zeros((1, n_steps + 1))
     variants = [prepare_variant(cv) for cv in campaign_file.variants]
     nodes = _same_nodes(campaign_file, variants)
     out = _common(campaign_file, variants, nodes)
@@ -266,7 +267,12 @@ def _run_dynamic(campaign_file, force, progress, workers):
         "damping_values": tables[0][1], "damping_kind": "zeta" if (c.damping and c.damping.zeta) else "explicit",
         "scale_kind": c.scale.kind, "scale_values": c.scale.values, "supports": supports,
         "critical_step": limits, "initial": np.array([_at_nodes(v.model, nodes, v.initial) for v in variants]),
+        "processing": processing_note(c.processing, c.scale.time),
     })
+    if records:
+        periods = np.asarray(c.output.spectrum_periods or DEFAULT_SPECTRUM_PERIODS, dtype=float)
+        out["measures"], out["spectrum"] = input_measures(records, periods)
+        out["periods"] = periods
     return out
 
 

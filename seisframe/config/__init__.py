@@ -1,9 +1,9 @@
 """The campaign file: TOML read, validated and expanded into frame variants."""
 from ._load import CampaignFile, load_campaign, validate
-from ._schema import (AnalysisSpec, Campaign, DampingSpec, FrameSpec, Member, OutputSpec, RecordSpec,
-                      ScaleSpec, Section)
+from ._schema import (AnalysisSpec, Campaign, DampingSpec, FrameSpec, Member, OutputSpec, ProcessingSpec,
+                      RecordSpec, ScaleSpec, Section)
 
 __all__ = [
     "CampaignFile", "load_campaign", "validate", "AnalysisSpec", "Campaign", "DampingSpec",
-    "FrameSpec", "Member", "OutputSpec", "RecordSpec", "ScaleSpec", "Section",
+    "FrameSpec", "Member", "OutputSpec", "ProcessingSpec", "RecordSpec", "ScaleSpec", "Section",
 ]

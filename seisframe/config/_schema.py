@@ -7,7 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 __all__ = [
-    "Section", "Member", "FrameSpec", "DampingSpec", "RecordSpec", "ScaleSpec", "AnalysisSpec",
+    "Section", "Member", "FrameSpec", "DampingSpec", "RecordSpec", "ProcessingSpec", "ScaleSpec", "AnalysisSpec",
     "OutputSpec", "Campaign",
 ]
 
@@ -112,6 +112,31 @@ class RecordSpec(_Table):
     channel: str | None = None
 
 
+class ProcessingSpec(_Table):
+    """Processing of every record, in this order, each step switchable; recorded in the result.
+
+    remove_mean: subtract the mean; baseline: degree of the least-squares polynomial removed (None:
+    none); taper: fraction of the record cosine-tapered at each end (0: none); bandpass: [low, high]
+    corner frequencies, Hz, zero-phase Butterworth of `filter_order` (None: none); resample: put the
+    record on the analysis step with an anti-alias low-pass when going down (False: linear
+    interpolation only).
+    """
+
+    remove_mean: bool = False
+    baseline: int | None = Field(default=None, ge=0, le=10)
+    taper: float = Field(default=0.0, ge=0, le=0.5)
+    bandpass: tuple[float, float] | None = None
+    filter_order: int = Field(default=4, ge=1, le=10)
+    resample: bool = True
+
+    @field_validator("bandpass")
+    @classmethod
+    def _ordered(cls, band):
+        if band is not None and not 0 < band[0] < band[1]:
+            raise ValueError(f"bandpass must be [low, high] with 0 < low < high Hz, got {list(band)}")
+        return band
+
+
 class ScaleSpec(_Table):
     """The scale axis: exactly one of factor, pga (m/s^2) or sa (m/s^2); time: time-axis factor."""
 
@@ -179,6 +204,14 @@ class OutputSpec(_Table):
     nodes: list[str] | Literal["all"] | None = None  # None: the frame's named nodes
     quantities: list[Quantity] = ["displacement", "acceleration"]
     every: int = Field(default=1, ge=1)
+    spectrum_periods: list[float] | None = None  # s; default: 100 periods from 0.01 to 10 s
+
+    @field_validator("spectrum_periods")
+    @classmethod
+    def _positive_periods(cls, periods):
+        if periods is not None and (not periods or min(periods) < 0):
+            raise ValueError("spectrum_periods must be a non-empty list of periods >= 0 s")
+        return periods
 
 
 class Campaign(_Table):
@@ -190,6 +223,7 @@ class Campaign(_Table):
     variants: dict[str, list] = {}
     damping: DampingSpec | None = None
     records: list[RecordSpec] = []
+    processing: ProcessingSpec = ProcessingSpec()
     scale: ScaleSpec = ScaleSpec()
     analysis: AnalysisSpec = AnalysisSpec()
     output: OutputSpec = OutputSpec()

@@ -118,6 +118,30 @@ def _dynamic(ds, result):
         ground = result["scale_factor"][0][:, :, None] * result["unit_ground"][None, :, ::every]
         ds["ground_acceleration"] = (("scale", "record", "time"), ground,
                                      {"units": "m/s^2", "long_name": "scaled ground acceleration (variant 0's factor)"})
+        ds.attrs["record_processing"] = result["processing"]
+        ds = _intensity(ds, result)
+    return ds
+
+
+MEASURES = {  # name in the result: (key of intensity_measures, units, long name, power of the scale factor)
+    "pga": ("pga", "m/s^2", "peak ground acceleration of the scaled input", 1),
+    "pgv": ("pgv", "m/s", "peak ground velocity of the scaled input", 1),
+    "pgd": ("pgd", "m", "peak ground displacement of the scaled input", 1),
+    "arias_intensity": ("arias", "m/s", "Arias intensity of the scaled input", 2),
+    "significant_duration": ("d5_95", "s", "significant duration D5-95 of the input", 0),
+    "cav": ("cav", "m/s", "cumulative absolute velocity of the scaled input", 1),
+}
+
+
+def _intensity(ds, result):
+    """Intensity measures of every input (variant, scale, record) and the records' 5 % spectra."""
+    factor = result["scale_factor"]
+    for name, (key, units, long_name, power) in MEASURES.items():
+        ds[name] = (("variant", "scale", "record"), np.abs(factor) ** power * result["measures"][key][None, None, :],
+                    {"units": units, "long_name": long_name})
+    ds = ds.assign_coords(period=("period", result["periods"], {"units": "s", "long_name": "period"}))
+    ds["spectrum"] = (("record", "period"), result["spectrum"],
+                      {"units": "m/s^2", "long_name": "5 %-damped pseudo-spectral acceleration of the unscaled input"})
     return ds
 
 
