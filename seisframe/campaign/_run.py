@@ -8,7 +8,7 @@ import numpy as np
 from .._errors import SeisframeError
 from ..model import build_model
 from ..solvers import (critical_step, equilibrium, make_outputs, natural_modes, rayleigh_coefficients, run_many,
-                       tangent_stiffness)
+                       static_support_forces, tangent_stiffness)
 from ._inputs import (DEFAULT_SPECTRUM_PERIODS, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
 
@@ -182,7 +182,8 @@ def _run_static(campaign_file):
     nodes = _same_nodes(campaign_file, variants)
     out = _common(campaign_file, variants, nodes)
     out["displacement"] = np.array([_at_nodes(v.model, nodes, v.initial) for v in variants])
-    out["reaction"] = np.array([_static_reaction(v) for v in variants])
+    out["reaction"] = np.array([_static_reaction(v, cv.analysis.formulation)
+                                for cv, v in zip(campaign_file.variants, variants)])
     out["supports"] = variants[0].model.support_names
     return out
 
@@ -192,13 +193,10 @@ def _at_nodes(model, nodes, u):
     return np.where(rows >= 0, u[np.maximum(rows, 0)], 0.0)
 
 
-def _static_reaction(variant):
+def _static_reaction(variant, formulation):
+    """Support forces (support, axis) of the static state, N, zero where an axis is free."""
     model = variant.model
-    rows = model.reaction_bending @ variant.initial - model.reaction_load
-    from ..solvers._forces import add_axial_force  # the same force the kernels use
-
-    add_axial_force(variant.initial, model.element_position_index, model.element_reaction_index,
-                    model.element_chord, model.element_length, model.element_axial_rigidity, rows)
+    rows = static_support_forces(model, formulation, variant.initial)
     index = model.reaction_index
     return np.where(index >= 0, rows[np.maximum(index, 0)], 0.0)
 

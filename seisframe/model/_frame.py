@@ -1,10 +1,16 @@
 """A frame meshed into the paper's elements and assembled into constant arrays (paper §3).
 
 Every mesh node carries its position (x, y) and one slope vector per *slope group*: a plain node has
-one, the slope of its reference member (the first member that reaches it); a hinge node gives each
-member its own. A member end sees the slope ``R(θ_member − θ_reference) d`` of its group: a constant
-rotation (paper eq. 31-32, generalised to any number of members at any angles), so that ``Aᵀ M A`` and
-``Aᵀ K_b A`` stay constant and the frame stays an ODE.
+one, shared by every member that reaches it (a rigid joint); a hinge node gives each member its own.
+The group's two coordinates ``d`` are the slope written in the frame of the reference configuration's
+member axes: a member at angle θ sees the slope ``R(θ) d`` at that end, ``d = (1, 0)`` in the
+reference configuration. That is the paper's constant transformation (eq. 31-32: the slope of one
+member is the other's rotated by the constant joint angle), generalised to any number of members at
+any angles, so ``Aᵀ M A`` and ``Aᵀ K_b A`` stay constant and the frame stays an ODE. In these
+coordinates ``d[0]`` is the stretch of the slope along the member and ``d[1]`` its rotation, so a
+`fixed` support fixes ``d[1]`` only: it clamps the direction of the slope, not its length (fixing the
+length would also forbid the axial strain gradient at the clamp, which ``∫|r''|²`` then penalises,
+and stiffen the member axially by about r/L).
 
 The unknowns are the displacements ``u = q − q₀`` from the reference configuration q₀ of the free
 coordinates (supports removed), ordered by reverse Cuthill-McKee so the matrices have a narrow band.
@@ -162,7 +168,7 @@ class _Mesh:
         for i in range(len(self.names)):
             self._add_position(i)
         self.group_of = {}  # (node index, member index) -> slope group
-        self.group_dof, self.group_angle = [], []
+        self.group_dof = []
         self.elements = []  # (node a, node b, group a, group b, angle, section)
         hinges = set(frame.hinges)
         for k, m in enumerate(frame.members):
@@ -170,16 +176,16 @@ class _Mesh:
             chord = self.xy[b] - self.xy[a]
             angle = np.arctan2(chord[1], chord[0])
             section = sections[m.section]
-            ends = [self._end_group(a, k, angle, m.start in hinges)]
+            ends = [self._end_group(a, k, m.start in hinges)]
             chain = [a]
             for j in range(1, m.elements):
                 self.names.append(f"{m.start}-{m.end}:{j}")
                 self.xy.append(self.xy[a] + chord * j / m.elements)
                 chain.append(len(self.names) - 1)
                 self._add_position(chain[-1])
-                ends.append(self._new_group(angle))
+                ends.append(self._new_group())
             chain.append(b)
-            ends.append(self._end_group(b, k, angle, m.end in hinges))
+            ends.append(self._end_group(b, k, m.end in hinges))
             for j in range(m.elements):
                 self.elements.append((chain[j], chain[j + 1], ends[j], ends[j + 1], angle, section))
 
@@ -187,16 +193,15 @@ class _Mesh:
         self.position_dof[node] = (self.n_dof, self.n_dof + 1)
         self.n_dof += 2
 
-    def _new_group(self, angle):
+    def _new_group(self):
         self.group_dof.append((self.n_dof, self.n_dof + 1))
-        self.group_angle.append(angle)
         self.n_dof += 2
         return len(self.group_dof) - 1
 
-    def _end_group(self, node, member, angle, hinge):
+    def _end_group(self, node, member, hinge):
         key = (node, member if hinge else None)
         if key not in self.group_of:
-            self.group_of[key] = self._new_group(angle)
+            self.group_of[key] = self._new_group()
         return self.group_of[key]
 
     def groups_at(self, node):
@@ -209,9 +214,8 @@ def _constrained(mesh, frame):
         node = mesh.names.index(name)
         dx, dy = mesh.position_dof[node]
         fixed += [dy] if kind == "roller" else [dx, dy]
-        if kind == "fixed":
-            for g in mesh.groups_at(node):
-                fixed += list(mesh.group_dof[g])
+        if kind == "fixed":  # the slope's direction, not its length
+            fixed += [mesh.group_dof[g][1] for g in mesh.groups_at(node)]
     return sorted(set(fixed))
 
 
@@ -224,8 +228,7 @@ def _assemble(mesh, frame):
         length = np.hypot(*(mesh.xy[b] - mesh.xy[a]))
         index = [*mesh.position_dof[a], *mesh.group_dof[ga], *mesh.position_dof[b], *mesh.group_dof[gb]]
         transform = np.eye(8)
-        transform[2:4, 2:4] = _rotation(angle - mesh.group_angle[ga])
-        transform[6:8, 6:8] = _rotation(angle - mesh.group_angle[gb])
+        transform[2:4, 2:4] = transform[6:8, 6:8] = _rotation(angle)
         ix = np.ix_(index, index)
         coupled[ix] = True
         mass[ix] += transform.T @ element_mass_matrix(s.rho, s.A, length) @ transform
@@ -276,8 +279,8 @@ def build_model(frame, sections) -> Model:
     reference = np.zeros(n_full)
     for node, (dx, dy) in mesh.position_dof.items():
         reference[[dx, dy]] = mesh.xy[node]
-    for (dx, dy), angle in zip(mesh.group_dof, mesh.group_angle):
-        reference[[dx, dy]] = np.cos(angle), np.sin(angle)
+    for stretch, _ in mesh.group_dof:
+        reference[stretch] = 1.0
     fixed = _constrained(mesh, frame)
     fixed_set = set(fixed)
     free, bandwidth = _band_order(coupled, [i for i in range(n_full) if i not in fixed_set])

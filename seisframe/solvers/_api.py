@@ -11,10 +11,11 @@ from ._explicit import central_difference_run
 from ._implicit import implicit_run
 from ._modal import natural_modes, tangent_stiffness
 from ._modal_superposition import modal_operators, modal_run
+from ._record import support_forces
 from ._static import static_solve
 from ._system import make_system
 
-__all__ = ["STATUS", "equilibrium", "rayleigh_coefficients", "critical_step", "run_many"]
+__all__ = ["STATUS", "equilibrium", "static_support_forces", "rayleigh_coefficients", "critical_step", "run_many"]
 
 STATUS = ("ok", "diverged", "failed")
 """The meaning of a kernel's return code."""
@@ -40,6 +41,15 @@ def equilibrium(model, formulation, load_steps=10, tolerance=1e-10, max_iteratio
     if not static_solve(system, load_steps, tolerance, max_iterations, out):
         raise SeisframeError("analysis: no static equilibrium found under the loads (Newton failed "
                              "even with small load increments): the frame may buckle")
+    return out
+
+
+def static_support_forces(model, formulation, u):
+    """Reaction rows (N) of the static state u: the kernels' `support_forces` at rest, no ground motion."""
+    system = make_system(model, formulation)
+    out = np.zeros(len(system.reaction_load))
+    rest = np.zeros_like(u)
+    support_forces(system, u, rest, rest, 0.0, out)
     return out
 
 

@@ -4,7 +4,7 @@ import numpy as np
 from ._forces import add_axial_force
 from .._jit import jit
 
-__all__ = ["record_state", "mark_lost", "is_diverged", "effective_load"]
+__all__ = ["record_state", "mark_lost", "is_diverged", "effective_load", "support_forces"]
 
 
 
@@ -32,18 +32,26 @@ def record_state(system, outputs, k, u, v, a, ground_acceleration, displacement,
             velocity[k, j] = v[i] if i >= 0 else 0.0
         if acceleration.shape[1]:
             acceleration[k, j] = (a[i] if i >= 0 else 0.0) + outputs.ground[j] * ground_acceleration
-    rows = reaction.shape[1]
-    if rows == 0:
-        return
-    for r in range(rows):
+    if reaction.shape[1]:
+        support_forces(system, u, v, a, ground_acceleration, reaction[k])
+
+
+@jit
+def support_forces(system, u, v, a, ground_acceleration, out):
+    """The force each constrained position coordinate exerts on the frame, N (the reaction rows).
+
+    ``out = M_r a + (M ι)_r a_g + C_r v + K_r u (+ F_ax,r(u) for ancf) − Q_r``: the residual of the
+    equation of motion on the constrained rows, with a, v, u relative to the ground.
+    """
+    for r in range(out.shape[0]):
         total = system.reaction_ground[r] * ground_acceleration - system.reaction_load[r]
         for i in range(u.shape[0]):
             total += (system.reaction_mass[r, i] * a[i] + system.reaction_damping[r, i] * v[i]
                       + system.reaction_stiffness[r, i] * u[i])
-        reaction[k, r] = total
+        out[r] = total
     if system.nonlinear:
         add_axial_force(u, system.position_index, system.reaction_index, system.chord, system.length,
-                        system.rigidity, reaction[k])
+                        system.rigidity, out)
 
 
 @jit
