@@ -81,7 +81,7 @@ def test_run_writes_the_dataset_of_formats(tmp_path):
     check_result(out)
     with xr.open_dataset(out) as ds:
         assert dict(ds.sizes) == {"variant": 2, "damping": 2, "scale": 2, "record": 1, "time": 301, "node": 4,
-                                  "axis": 2, "support": 2, "mode": 6}
+                                  "axis": 2, "support": 2, "mode": 6, "period": 100}
         assert list(ds["sections.steel.I"].values) == [5.0e-5, 1.0e-4]
         assert ds["scale"].attrs["kind"] == "pga"
         assert (ds.status.values == "ok").all()
