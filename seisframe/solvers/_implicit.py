@@ -7,6 +7,8 @@ HHT-α (Hilber, Hughes, Taylor 1977), α in [−1/3, 0], ``γ = 1/2 − α``, ``
 α = 0 is Newmark's average acceleration (trapezoidal) rule: second order, no numerical damping;
 α < 0 damps the high (axial, slope-stretch) modes and stays second order.
 """
+import math
+
 import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force
@@ -60,6 +62,16 @@ def _jacobian(system, u, c_mass, c_damping, c_stiffness, out):
         add_axial_tangent_band(u, system.position_index, system.chord, system.length, system.rigidity,
                                c_stiffness, out)
     return band_ldlt_factor(out, out)
+
+
+@jit
+def newton_done(size, previous, tolerance, scale, rounding):
+    """Newton has converged: the residual is below tolerance x force level, or it has stalled (no
+    longer halves) at its rounding floor: below √tolerance x force level, or below ``rounding``, the
+    rounding of the axial force, which on a stiff, light frame exceeds tolerance x force level."""
+    if size <= tolerance * scale:
+        return True
+    return size > 0.5 * previous and size <= max(math.sqrt(tolerance) * scale, rounding)
 
 
 @jit
@@ -133,6 +145,7 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
         for i in range(n):
             u1[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
         converged = False
+        previous = np.inf
         for iteration in range(max_iterations):
             for i in range(n):
                 a1[i] = c0 * (u1[i] - u[i] - dt * v[i]) - c2 * a[i]
@@ -148,9 +161,11 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
             for i in range(n):
                 residual[i] += work[i]
             if system.nonlinear:
-                if _norm(residual) <= tolerance * scale + system.force_floor:
+                size = _norm(residual)
+                if newton_done(size, previous, tolerance, scale, system.force_rounding):
                     converged = True
                     break
+                previous = size
                 if not _jacobian(system, u1, c0, (1 + alpha) * c1, 1 + alpha, jacobian):
                     break
             band_ldlt_solve(jacobian, residual, delta)

@@ -2,6 +2,7 @@
 import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force
+from ._implicit import newton_done
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve
 from .._jit import jit
 
@@ -12,6 +13,7 @@ __all__ = ["static_solve"]
 def _newton(system, u, factor, tolerance, max_iterations, residual, delta, jacobian):
     """Newton iterations on ``f(u) = factor Q`` from u (updated in place); True once converged."""
     n = u.shape[0]
+    previous = np.inf
     for _ in range(max_iterations):
         internal_force(u, system.stiffness, system.nonlinear, system.position_index, system.chord,
                        system.length, system.rigidity, residual)
@@ -22,8 +24,9 @@ def _newton(system, u, factor, tolerance, max_iterations, residual, delta, jacob
         worst = 0.0
         for i in range(n):
             worst = max(worst, abs(residual[i]))
-        if worst <= tolerance * scale + system.force_floor:
+        if newton_done(worst, previous, tolerance, scale, system.force_rounding):
             return True
+        previous = worst
         band_add(system.stiffness, 1.0, system.stiffness, 0.0, jacobian)
         if system.nonlinear:
             add_axial_tangent_band(u, system.position_index, system.chord, system.length, system.rigidity,

@@ -12,12 +12,13 @@ __all__ = ["System", "make_system", "Outputs", "make_outputs"]
 System = namedtuple("System", [
     "mass", "damping", "stiffness", "nonlinear", "position_index", "chord", "length", "rigidity",
     "load", "ground_influence", "reaction_mass", "reaction_damping", "reaction_stiffness",
-    "reaction_index", "reaction_ground", "reaction_load", "divergence_limit", "force_floor",
+    "reaction_index", "reaction_ground", "reaction_load", "divergence_limit", "force_rounding",
 ])
 System.__doc__ = """Arrays of one frame for the kernels: bands (b+1, n) of M (kg), C (N s/m) and K
 (N/m: K_b for `ancf`, K_b + K_ax(q0) for `linear`), the element table for the axial force, Q (N), M ι
-(kg), the rows that give the support reactions, the displacement beyond which a run diverged (m) and
-the force below which a residual is rounding (N: the chord strain is known to ~1e-16, times EA)."""
+(kg), the rows that give the support reactions, the displacement beyond which a run diverged (m), and
+a bound on the rounding of the axial force (N): the chord length is known to ~eps x the coordinates,
+so the force to ~eps x |q| x EA/l; Newton accepts a residual that has stalled below it."""
 
 Outputs = namedtuple("Outputs", ["index", "ground", "every"])
 Outputs.__doc__ = """What a kernel records: the free index of each output coordinate (−1: fixed), 1
@@ -64,7 +65,8 @@ def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
         reaction_ground=model.reaction_ground.copy(),
         reaction_load=model.reaction_load.copy(),
         divergence_limit=1e3 * size,
-        force_floor=64 * np.finfo(float).eps * model.element_axial_rigidity.max(),
+        force_rounding=16 * np.finfo(float).eps * np.abs(model.reference).max()
+        * (model.element_axial_rigidity / model.element_length).max(),
     )
 
 
