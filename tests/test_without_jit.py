@@ -1,0 +1,30 @@
+"""The kernels' bodies as plain Python (stumpy's practice): part of the suite again with
+NUMBA_DISABLE_JIT=1, in a subprocess, so that coverage sees them and a Numba-only behaviour cannot hide
+a wrong formula."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+HERE = Path(__file__).resolve().parent
+
+KERNEL_TESTS = [
+    "test_linalg.py",
+    "test_spectrum.py",
+    "test_mechanics_static.py",
+    "test_dynamics.py::test_internal_force_of_one_free_element",
+    "test_dynamics.py::test_internal_force_and_tangent_of_a_frame",
+    "test_dynamics.py::test_implicit_run_matches_dense_newton",
+    "test_dynamics.py::test_central_difference_run_matches_dense_reference",
+]
+
+
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="already without JIT")
+def test_kernels_pass_without_jit():
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                           *(str(HERE / t) for t in KERNEL_TESTS)],
+                          capture_output=True, text=True, env=env, cwd=HERE.parent)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
