@@ -110,3 +110,25 @@ def test_status_marks_every_run_and_axes_of_length_one_stay(tmp_path):
     assert ds.status.dims == ("variant", "damping", "scale", "record")
     assert ds.status.shape == (1, 1, 1, 2)
     assert set(ds.status.values.ravel()) == {"ok"}
+
+
+def test_record_metadata_is_kept(tmp_path):
+    import pandas as pd
+
+    ds = build_dataset(run_campaign(campaign(tmp_path, "factor = [1.0]")))
+    meta = pd.read_csv(FAR / "metadata.csv").set_index("file").loc[RECORDS]
+    assert list(ds.record_npts.values) == list(meta.npts)
+    assert list(ds.record_dt.values) == list(meta.dt)
+    assert list(ds.record_units.values) == ["g", "g"]
+    assert "Northridge" in str(ds.record_event.values[0])
+    assert str(ds.record_file.values[1]).endswith("RSN1787_HECTOR_HEC000.AT2")
+
+
+def test_kernels_compile_once_for_every_run(tmp_path):
+    """Two campaigns of different frames, formulations and integrators reuse the same compiled kernels."""
+    from seisframe.solvers import implicit_run
+
+    run_campaign(campaign(tmp_path, "factor = [1.0, 2.0]"))
+    run_campaign(campaign(tmp_path, "pga = [1.0]", variants='[variants]\n"frame.members.0.elements" = [1, 3]'))
+    run_campaign(campaign(tmp_path, "pga = [1.0]", analysis='integrator = "hht"'))
+    assert len(implicit_run.signatures) == 1

@@ -160,6 +160,10 @@ def _record_coords(result):
         "record_component": ("record", meta("component")),
         "record_dt": ("record", np.array([float(r.metadata.get("dt", r.dt)) for r in records]),
                       {"units": "s", "long_name": "time step of the file"}),
+        "record_npts": ("record", np.array([int(r.metadata.get("npts", r.npts)) for r in records]),
+                        {"units": "1", "long_name": "number of points in the file"}),
+        "record_units": ("record", meta("units")),
+        "record_format": ("record", meta("format")),
     }
 
 
