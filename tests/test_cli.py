@@ -151,6 +151,8 @@ MISTAKES = {
                                        'supports = { A = "pinned", D = "pinned" }\nhinges = ["B", "C"]'), "mechanism"),
     "explicit above the critical step": (_mutate('integrator = "newmark"', 'integrator = "central-difference"'),
                                          "critical central-difference step"),
+    "a step that cannot resample a record": (_mutate("dt = 0.01\nduration", "dt = 60.0\nduration = 120.0\n#"),
+                                             "record 'elcentro': a step of 60 s cannot resample it"),
     "modal on ancf": (_mutate('integrator = "newmark"', 'integrator = "modal"'), "needs formulation = 'linear'"),
 }
 

@@ -128,6 +128,9 @@ def resample(record, dt):
         sos = scipy.signal.butter(4, corner, btype="lowpass", fs=1.0 / record.dt, output="sos")
         acc = _filter(record, sos)
     n = int(math.floor(record.duration / dt * (1.0 + 1e-12))) + 1
+    if n < 2:
+        raise SeisframeError(f"record {record.name!r}: a step of {dt:g} s cannot resample it: its "
+                             f"{record.duration:g} s would leave {n} sample")
     return _with(record, np.interp(np.arange(n) * dt, record.time, acc), dt=dt)
 
 
