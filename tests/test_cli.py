@@ -182,3 +182,22 @@ def test_missing_campaign_file(tmp_path):
 def test_console_script_runs():
     done = subprocess.run([sys.executable, "-m", "seisframe", "--help"], capture_output=True, text=True)
     assert done.returncode == 0 and "run" in done.stdout
+
+
+def test_a_column_that_buckles_under_its_load(tmp_path):
+    """Euler load of a cantilever column: π²EI/(4L²) = 2.8 MN for this one; 5 MN on top buckles it."""
+    text = PORTAL.split("[frame]")[0] + """[frame]
+nodes = { A = [0.0, 0.0], B = [0.0, 3.0] }
+members = [{ from = "A", to = "B", section = "steel", elements = 4 }]
+supports = { A = "fixed" }
+loads = { B = [0.0, -5.0e6] }
+[analysis]
+type = "modal"
+formulation = "ancf"
+"""
+    result = run_cli("run", write(tmp_path, text))
+    assert result.exit_code == 1
+    assert "the initial state is unstable" in result.stderr
+    # below the Euler load the same column is stable, and softer than unloaded (geometric stiffness)
+    result = run_cli("run", write(tmp_path, text.replace("-5.0e6", "-2.0e6")))
+    assert result.exit_code == 0, result.output

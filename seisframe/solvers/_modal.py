@@ -2,6 +2,7 @@
 import numpy as np
 import scipy.linalg
 
+from .._errors import SeisframeError
 from ._forces import add_axial_tangent_dense
 
 __all__ = ["tangent_stiffness", "natural_modes", "RIGID_TOLERANCE"]
@@ -32,8 +33,19 @@ def natural_modes(mass, stiffness):
         Mass-normalised mode shapes, one per column.
     rigid : int
         Number of rigid-body (zero-frequency) modes.
+
+    Raises
+    ------
+    SeisframeError
+        When the stiffness has a negative eigenvalue beyond rounding: the state is unstable (the
+        frame buckles under its loads).
     """
     omega2, shapes = scipy.linalg.eigh(stiffness, mass)
-    rigid_mask = omega2 < RIGID_TOLERANCE * omega2.max()
+    zero = RIGID_TOLERANCE * omega2.max()
+    if omega2[0] < -zero:
+        raise SeisframeError(
+            f"frame: the initial state is unstable (a mode of negative stiffness, ω² = {omega2[0]:.3g} 1/s²): "
+            "the frame buckles under its loads")
+    rigid_mask = omega2 < zero
     omega = np.sqrt(np.where(rigid_mask, 0.0, omega2))
     return omega, shapes, int(rigid_mask.sum())
