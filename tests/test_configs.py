@@ -1,0 +1,75 @@
+"""The shipped campaigns: each validates, and the paper's two scenes run end to end (shortened) into a
+FORMATS.md dataset, with the values their comments promise."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from seisframe.campaign import prepare_variant, run_campaign
+from seisframe.config import load_campaign
+from seisframe.store import build_dataset, write_dataset
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = sorted((ROOT / "configs").glob("*.toml"))
+CHECK = ROOT.parent / "shared" / "checks" / "check_result.py"
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=[p.stem for p in CONFIGS])
+def test_shipped_campaign_validates(path):
+    cf = load_campaign(path)
+    for spec in cf.campaign.records:
+        assert cf.resolve(spec.file).is_file(), spec.file
+
+
+def shortened(path, tmp_path, duration):
+    text = path.read_text().replace("\nduration = ", "\n# duration = ")
+    text = text.replace("[analysis]", f"[analysis]\nduration = {duration}")
+    text = text.replace('path = "../', f'path = "{tmp_path.as_posix()}/').replace('file = "../', f'file = "{ROOT.as_posix()}/')
+    short = tmp_path / path.name
+    short.write_text(text)
+    return load_campaign(short)
+
+
+def check_result(path):
+    done = subprocess.run([sys.executable, str(CHECK), str(path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout
+
+
+def test_crane_is_tuned_to_the_paper():
+    """Paper §4.1: first mode 1.69 Hz, ζ = 0.18 % by C = αM with α = 2ζω₁ (the paper: 0.0373)."""
+    cf = load_campaign(ROOT / "configs" / "crane.toml")
+    variant = prepare_variant(cf.variants[0])
+    assert variant.rigid == 0
+    assert variant.flexible_omega[0] / (2 * np.pi) == pytest.approx(1.69, rel=1e-4)
+
+
+def test_crane_runs_end_to_end(tmp_path):
+    cf = shortened(ROOT / "configs" / "crane.toml", tmp_path, 1.0)
+    ds = build_dataset(run_campaign(cf))
+    out = write_dataset(ds, tmp_path / "crane.nc")
+    check_result(out)
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["dt"] == pytest.approx(0.01 * 0.125)  # the record's step at 1/8
+        assert float(np.abs(ds.ground_acceleration).max()) == pytest.approx(1.69, rel=1e-9)
+        w1 = 2 * np.pi * float(ds.frequency[0, 0])
+        assert float(ds.rayleigh_alpha[0, 0]) == pytest.approx(2 * 0.0018 * w1, rel=1e-12)
+        assert float(ds.rayleigh_beta[0, 0]) == 0.0
+        assert (ds.status.values == "ok").all()
+
+
+def test_pendulum_falls_and_swings(tmp_path):
+    """Paper §4.2: a mechanism (one rigid-body mode) released from rest; the corner K falls below O."""
+    cf = shortened(ROOT / "configs" / "pendulum.toml", tmp_path, 0.3)
+    ds = build_dataset(run_campaign(cf))
+    out = write_dataset(ds, tmp_path / "pendulum.nc")
+    check_result(out)
+    with xr.open_dataset(out) as ds:
+        assert float(ds.frequency[0, 0]) == 0.0 and float(ds.frequency[0, 1]) > 0.0
+        assert (ds.status.values == "ok").all()
+        k = ds.displacement.sel(node="K").isel(variant=0, damping=0)
+        assert float(k.sel(axis="y")[-1]) < -0.1  # 0.3 s of free fall about O
+        # the pin holds: O does not move
+        assert float(np.abs(ds.displacement.sel(node="O")).max()) == 0.0
