@@ -25,10 +25,10 @@ def run(
     force: bool = typer.Option(False, "--force", help="Run central difference above its critical step."),
     quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar."),
 ):
-    """Run a campaign and write its result dataset (netCDF4)."""
-    from .campaign import run_campaign
+    """Run a campaign and write its result dataset (netCDF4); run again with the same output to resume."""
+    from .campaign import fingerprint, run_campaign
     from .config import load_campaign
-    from .store import build_dataset, write_dataset
+    from .store import Checkpoint, build_dataset, checkpoint_folder, write_dataset
 
     try:
         cf = load_campaign(campaign)
@@ -44,10 +44,17 @@ def run(
                 bar.total = total
                 bar.update(done - bar.n)
 
-        result = run_campaign(cf, force=force, progress=progress)
+        checkpoint = None
+        if cf.campaign.analysis.type == "dynamic":
+            checkpoint = Checkpoint(checkpoint_folder(target), fingerprint(cf, force))
+            if checkpoint.done():
+                typer.echo(f"resuming: {len(checkpoint.done())} run set(s) already done in {checkpoint.folder}", err=True)
+        result = run_campaign(cf, force=force, progress=progress, checkpoint=checkpoint)
         if bar is not None:
             bar.close()
         written = write_dataset(build_dataset(result), target)
+        if checkpoint is not None:
+            checkpoint.remove()
     except SeisframeError as error:
         _fail(error)
     status = result.get("status")

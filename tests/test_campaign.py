@@ -132,3 +132,36 @@ def test_kernels_compile_once_for_every_run(tmp_path):
     run_campaign(campaign(tmp_path, "pga = [1.0]", variants='[variants]\n"frame.members.0.elements" = [1, 3]'))
     run_campaign(campaign(tmp_path, "pga = [1.0]", analysis='integrator = "hht"'))
     assert len(implicit_run.signatures) == 1
+
+
+def test_an_interrupted_campaign_resumes_without_redoing_finished_runs(tmp_path, monkeypatch):
+    import seisframe.campaign._run as runner
+    from seisframe.campaign import fingerprint
+    from seisframe.store import Checkpoint
+
+    cf = campaign(tmp_path, "factor = [1.0, 2.0]", variants='[variants]\n"frame.masses.B" = [100.0, 400.0]')
+    whole = build_dataset(run_campaign(cf))
+
+    class Interrupted(Exception):
+        pass
+
+    def stop_after_first(done, total):
+        if done == 1:
+            raise Interrupted
+
+    folder = tmp_path / "out.nc.partial"
+    with pytest.raises(Interrupted):
+        run_campaign(cf, progress=stop_after_first, checkpoint=Checkpoint(folder, fingerprint(cf)))
+    assert Checkpoint(folder, fingerprint(cf)).done() == ["variant-0-damping-0"]
+
+    calls = []
+    real = runner.run_many
+    monkeypatch.setattr(runner, "run_many", lambda *a, **k: calls.append(1) or real(*a, **k))
+    resumed = build_dataset(run_campaign(cf, checkpoint=Checkpoint(folder, fingerprint(cf))))
+    assert len(calls) == 1  # only variant 1 ran again
+    for name in ("displacement", "acceleration", "status"):
+        np.testing.assert_array_equal(resumed[name].values, whole[name].values)
+
+    # another campaign text: the checkpoint is not reused
+    other = campaign(tmp_path, "factor = [1.0, 3.0]", variants='[variants]\n"frame.masses.B" = [100.0, 400.0]')
+    assert Checkpoint(folder, fingerprint(other)).done() == []

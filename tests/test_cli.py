@@ -201,3 +201,23 @@ formulation = "ancf"
     # below the Euler load the same column is stable, and softer than unloaded (geometric stiffness)
     result = run_cli("run", write(tmp_path, text.replace("-5.0e6", "-2.0e6")))
     assert result.exit_code == 0, result.output
+
+
+def test_run_resumes_and_cleans_its_checkpoint(tmp_path):
+    campaign = write(tmp_path, PORTAL)
+    folder = tmp_path / "out.nc.partial"
+    assert run_cli("run", campaign).exit_code == 0
+    assert not folder.exists()
+    with xr.open_dataset(tmp_path / "out.nc") as ds:
+        first = ds.displacement.values
+    # a checkpoint left by an interrupted run of the same campaign is used, then removed
+    from seisframe.campaign import fingerprint
+    from seisframe.config import load_campaign
+    from seisframe.store import Checkpoint
+
+    cf = load_campaign(campaign)
+    Checkpoint(folder, fingerprint(cf))  # an empty one, as after a stop before the first run set
+    result = run_cli("run", campaign)
+    assert result.exit_code == 0 and not folder.exists()
+    with xr.open_dataset(tmp_path / "out.nc") as ds:
+        np.testing.assert_array_equal(ds.displacement.values, first)

@@ -1,6 +1,7 @@
 """Running a campaign: every variant × damping × scale × record, into plain arrays for the store."""
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -12,7 +13,7 @@ from ..solvers import (critical_step, equilibrium, make_outputs, natural_modes, 
 from ._inputs import (DEFAULT_SPECTRUM_PERIODS, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
 
-__all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "run_campaign"]
+__all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "run_campaign", "fingerprint"]
 
 
 @dataclass
@@ -124,7 +125,7 @@ def _check_explicit(campaign, variant, index, dt, pairs, force):
     return limit
 
 
-def run_campaign(campaign_file, *, force=False, progress=None, workers=None):
+def run_campaign(campaign_file, *, force=False, progress=None, workers=None, checkpoint=None):
     """Run every analysis of a campaign file.
 
     Parameters
@@ -136,6 +137,8 @@ def run_campaign(campaign_file, *, force=False, progress=None, workers=None):
         Called with (done, total) after each variant × damping.
     workers : int, optional
         Threads for the runs of one variant × damping.
+    checkpoint : seisframe.store.Checkpoint, optional
+        Where finished run sets are kept and found again (a dynamic campaign resumes from them).
 
     Returns
     -------
@@ -148,7 +151,21 @@ def run_campaign(campaign_file, *, force=False, progress=None, workers=None):
         return _run_static(campaign_file)
     if kind == "modal":
         return _run_modal(campaign_file)
-    return _run_dynamic(campaign_file, force, progress, workers)
+    return _run_dynamic(campaign_file, force, progress, workers, checkpoint)
+
+
+def fingerprint(campaign_file, force=False) -> str:
+    """What a campaign's results depend on: its text, its record files (size and time), seisframe's
+    version and --force. A checkpoint made for another fingerprint is not resumed."""
+    from .. import __version__
+
+    digest = hashlib.sha256()
+    digest.update(f"{__version__}\n{force}\n{campaign_file.text}".encode())
+    for spec in campaign_file.campaign.records:
+        path = campaign_file.resolve(spec.file)
+        stat = path.stat() if path.is_file() else None
+        digest.update(f"\n{path}:{stat.st_size if stat else -1}:{stat.st_mtime_ns if stat else -1}".encode())
+    return digest.hexdigest()
 
 
 def _common(campaign_file, variants, nodes):
@@ -211,7 +228,7 @@ def _run_modal(campaign_file):
     return out
 
 
-def _run_dynamic(campaign_file, force, progress, workers):
+def _run_dynamic(campaign_file, force, progress, workers, checkpoint):
     c = campaign_file.campaign
     a = c.analysis
     records = read_inputs(campaign_file)
@@ -242,20 +259,17 @@ def _run_dynamic(campaign_file, force, progress, workers):
             factors[iv] = scale_factors(cv.scale, records, v.first_period)
         limits[iv] = _check_explicit(cv, v, iv, dt, pairs, force)
         ground = (factors[iv][:, :, None] * unit[None, :, :]).reshape(n_scale * n_record, -1)
-        outputs = make_outputs(v.model, nodes, c.output.every)
         for idamp, (al, be) in enumerate(pairs):
             alpha[iv, idamp], beta[iv, idamp] = al, be
-            result = run_many(v.model, cv.analysis.formulation, cv.analysis.integrator, outputs, ground, dt,
-                              v.initial, alpha=al, beta=be, hht_alpha=cv.analysis.hht_alpha,
-                              tolerance=cv.analysis.tolerance, max_iterations=cv.analysis.max_iterations,
-                              modes=cv.analysis.modes, quantities=quantities, workers=workers)
+            key = f"variant-{iv}-damping-{idamp}"
+            piece = checkpoint.load(key) if checkpoint is not None else None
+            if piece is None:
+                piece = _run_set(cv, v, nodes, ground, dt, al, be, quantities, workers)
+                if checkpoint is not None:
+                    checkpoint.save(key, piece)
             for q in hist:
-                if q == "reaction":
-                    hist[q][iv, idamp] = _reaction_by_support(v.model, result[q]).reshape(
-                        n_scale, n_record, n_t, len(supports), 2)
-                else:
-                    hist[q][iv, idamp] = result[q].reshape(n_scale, n_record, n_t, len(nodes), 2)
-            status[iv, idamp] = result["status"].reshape(n_scale, n_record)
+                hist[q][iv, idamp] = piece[q].reshape(hist[q].shape[2:])
+            status[iv, idamp] = piece["status"].reshape(n_scale, n_record)
             done += 1
             if progress:
                 progress(done, total)
@@ -272,6 +286,23 @@ def _run_dynamic(campaign_file, force, progress, workers):
         out["measures"], out["spectrum"] = input_measures(records, periods)
         out["periods"] = periods
     return out
+
+
+def _run_set(campaign, variant, nodes, ground, dt, alpha, beta, quantities, workers):
+    """Every run of one variant × damping: histories (run, time, node or support, 2) and status (run,)."""
+    a = campaign.analysis
+    outputs = make_outputs(variant.model, nodes, campaign.output.every)
+    result = run_many(variant.model, a.formulation, a.integrator, outputs, ground, dt, variant.initial,
+                      alpha=alpha, beta=beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
+                      max_iterations=a.max_iterations, modes=a.modes, quantities=quantities, workers=workers)
+    n_runs, n_t = ground.shape[0], result["displacement"].shape[1]
+    piece = {"status": result["status"].astype(str)}
+    for q in quantities:
+        if q == "reaction":
+            piece[q] = _reaction_by_support(variant.model, result[q])
+        else:
+            piece[q] = result[q].reshape(n_runs, n_t, len(nodes), 2)
+    return piece
 
 
 def _reaction_by_support(model, rows):
