@@ -45,7 +45,10 @@ def simulate(nodes, members, section, pinned, record, dt, duration, gravity=9.81
     record : iterable of node names whose position is returned: frame nodes, or "from-to:k" for the
         k-th interior node of member from-to (k = 1 .. elements-1)
     dt, duration : time step and end time [s]
-    integrator : "newmark" (trapezoidal rule) or "generalized-alpha" (with spectral_radius)
+    integrator : "newmark" (trapezoidal rule) or "generalized-alpha" (with spectral_radius; at 1.0
+        Exudyn's generalized-alpha gave results identical to its Newmark here)
+    tolerance : Newton relative tolerance (the absolute one sits just above round-off, 1e-13 EA)
+    verbose : Exudyn's timeIntegration.verboseMode
 
     Returns
     -------
@@ -80,8 +83,8 @@ def simulate(nodes, members, section, pinned, record, dt, duration, gravity=9.81
                 referenceCoordinates=[p[0], p[1], t[0], t[1]])))
         for k in range(n):
             cable = mbs.AddObject(ObjectANCFCable2D(
-                physicsLength=length / n, physicsMassPerLength=rho * A,
-                physicsBendingStiffness=E * I, physicsAxialStiffness=E * A,
+                length=length / n, massPerLength=rho * A,
+                bendingStiffness=E * I, axialStiffness=E * A, useReducedOrderIntegration=0,
                 nodeNumbers=[chain[k], chain[k + 1]]))
             marker = mbs.AddMarker(MarkerBodyMass(bodyNumber=cable))
             mbs.AddLoad(LoadMassProportional(markerNumber=marker, loadVector=[0.0, -gravity, 0.0]))
@@ -140,10 +143,10 @@ def simulate(nodes, members, section, pinned, record, dt, duration, gravity=9.81
         raise ValueError(f"unknown integrator {integrator!r}")
     alpha.useIndex2Constraints = False
     alpha.computeInitialAccelerations = True
-    settings.solutionSettings.writeSolutionToFile = False
-    settings.solutionSettings.sensorsWritePeriod = dt
-    settings.displayComputationTime = False
-    settings.displayStatistics = False
+    settings.solution.file.write = False
+    settings.solution.sensors.writePeriod = dt
+    settings.show.computationTime = False
+    settings.show.statistics = False
     ok = mbs.SolveDynamic(settings, showHints=True)
     if ok is False:
         raise RuntimeError("Exudyn dynamic solver did not converge")
@@ -152,6 +155,8 @@ def simulate(nodes, members, section, pinned, record, dt, duration, gravity=9.81
     position = {}
     for name in record:
         data = np.asarray(mbs.GetSensorStoredData(sensors[name]))
+        if len(data) != n_steps + 1:
+            raise RuntimeError(f"Exudyn sensor stored {len(data)} samples, expected {n_steps + 1}")
         time = data[:, 0]
         position[name] = data[:, 1:3].copy()
     return {"time": time, "position": position}
