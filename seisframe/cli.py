@@ -67,9 +67,10 @@ def run(
 
 @app.command()
 def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")):
-    """Validate a campaign file and print its model: nodes, elements, coordinates, frequencies."""
-    from .campaign import prepare_variant
+    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies."""
+    from .campaign import prepare_variant, read_inputs
     from .config import load_campaign
+    from .records import pga
     from .solvers import critical_step
 
     try:
@@ -78,6 +79,9 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
         typer.echo(f"{len(cf.variants)} variant(s), {len(cf.campaign.records)} record(s), "
                    f"analysis {cf.campaign.analysis.type} / {cf.campaign.analysis.formulation} / "
                    f"{cf.campaign.analysis.integrator}")
+        for record in read_inputs(cf):
+            typer.echo(f"record {record.name}: {record.npts} points of {record.dt:g} s, PGA {pga(record):.4g} m/s^2"
+                       f" ({record.metadata.get('event', '')})")
         for i, cv in enumerate(cf.variants):
             v = prepare_variant(cv)
             m = v.model

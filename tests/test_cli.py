@@ -124,6 +124,7 @@ def test_check_prints_the_model(tmp_path):
     assert "elements 6" in result.output
     assert "frequencies (Hz)" in result.output
     assert "critical central-difference step" in result.output
+    assert "record elcentro: 5372 points of 0.01 s, PGA 2.754 m/s^2" in result.output
 
 
 def _mutate(old, new):
