@@ -7,7 +7,10 @@ import sys
 import numpy as np
 import pytest
 
-pytest.importorskip("openseespy.opensees")
+try:  # OpenSeesPy raises RuntimeError, not ImportError, when Debian's BLAS/LAPACK are missing
+    import openseespy.opensees  # noqa: F401
+except Exception:
+    pytest.skip("openseespy cannot be imported (needs libblas3 and liblapack3)", allow_module_level=True)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import opensees_reference as ref  # noqa: E402
