@@ -222,3 +222,27 @@ def test_run_resumes_and_cleans_its_checkpoint(tmp_path):
     assert result.exit_code == 0 and not folder.exists()
     with xr.open_dataset(tmp_path / "out.nc") as ds:
         np.testing.assert_array_equal(ds.displacement.values, first)
+
+
+def test_summary_reads_results(tmp_path):
+    campaign = write(tmp_path, PORTAL)
+    assert run_cli("run", campaign).exit_code == 0
+    result = run_cli("summary", tmp_path / "out.nc")
+    assert result.exit_code == 0, result.output
+    assert "runs: 8 ok" in result.output
+    assert "median over the records of peak_displacement (m)" in result.output
+    with xr.open_dataset(tmp_path / "out.nc") as ds:
+        peak = float(ds.peak_displacement.sel(node="C", axis="x").median("record")[0, 0, 0])
+    assert f"{peak:.4g}" in result.output
+    for kind in ("static", "modal"):
+        write(tmp_path, without_records(PORTAL, f'type = "{kind}"'), f"{kind}.toml")
+        assert run_cli("run", tmp_path / f"{kind}.toml", "-o", tmp_path / f"{kind}.nc").exit_code == 0
+        assert run_cli("summary", tmp_path / f"{kind}.nc").exit_code == 0
+
+
+@pytest.mark.parametrize("name, expected", [("absent.nc", "no such file"), ("campaign.toml", "not a readable netCDF")])
+def test_summary_of_something_else_is_one_line(tmp_path, name, expected):
+    write(tmp_path, PORTAL)
+    result = run_cli("summary", tmp_path / name)
+    assert result.exit_code == 1
+    assert expected in result.stderr and len(result.stderr.strip().splitlines()) == 1
