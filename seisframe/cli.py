@@ -1,4 +1,4 @@
-"""The command line: ``seisframe run | check``."""
+"""The command line: ``seisframe run | check | summary | study``."""
 from __future__ import annotations
 
 import sys
@@ -21,7 +21,7 @@ def _fail(error: SeisframeError):
 @app.command()
 def run(
     campaign: Path = typer.Argument(..., help="The campaign file (TOML)."),
-    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Result file (default: [output] path)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Result file (default: the \\[output] path of the campaign)."),
     force: bool = typer.Option(False, "--force", help="Run central difference above its critical step."),
     quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar."),
 ):
@@ -136,6 +136,53 @@ def summary(result: Path = typer.Argument(..., help="A result file written by se
             label = "median over the records of " if "record" in ds[name].dims else ""
             typer.echo(f"\n{label}{name} ({ds[name].attrs.get('units', '')}):")
             typer.echo(table.to_string(float_format=lambda x: f"{x:.4g}"))
+
+
+@app.command()
+def study(
+    campaign: Path = typer.Argument(..., help="The campaign file (TOML); its optional \\[study] table sets the grid."),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output",
+        help="Folder for study.csv, study.nc and pareto.png (default: a folder <name>-study beside the "
+             "campaign's \\[output] path, e.g. results/portal-study for results/portal.nc)."),
+    quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar."),
+):
+    """Measure the speed/accuracy trade of the campaign's scene over formulations, integrators, steps and meshes.
+
+    The scene: variant 0, first damping entry, first scale, first n records (\\[study] records = n, default 1).
+
+    Errors are relative to a converged ancf Newmark reference (finest step / 8, twice the finest mesh).
+    """
+    from .config import load_campaign
+    from .study import default_folder, run_study, write_study
+
+    try:
+        cf = load_campaign(campaign)
+        folder = output if output is not None else default_folder(cf)
+        bar = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            bar = tqdm(unit="setting", file=sys.stderr)
+
+        def progress(done, total):
+            if bar is not None:
+                bar.total = total
+                bar.update(done - bar.n)
+
+        result = run_study(cf, progress=progress)
+        if bar is not None:
+            bar.close()
+        write_study(result, folder)
+    except SeisframeError as error:
+        _fail(error)
+    table = result.table
+    typer.echo(f"wrote {folder}/study.csv, study.nc, pareto.png: {len(table)} settings, "
+               f"{int(table['stable'].sum())} stable; errors against {result.reference.label}")
+    for _, row in table[table["pareto"]].sort_values("seconds_per_run").iterrows():
+        typer.echo(f"  pareto: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
+                   f"elements={row['elements']}: {row['seconds_per_run'] * 1e3:.3g} ms a run, "
+                   f"peak error {row['error_peak_displacement']:.2g}")
 
 
 def main():

@@ -658,3 +658,21 @@ def test_central_difference_diverges_above_the_critical_step(formulation):
     assert good["status"][0] == "ok"
     assert np.all(np.isfinite(good["displacement"][0]))
     assert np.abs(good["displacement"][0]).max() < 10 * np.abs(u0).max()
+
+
+def test_damping_does_not_lower_the_central_difference_limit():
+    """With the centred velocity, a mode's characteristic polynomial (1 + ξωΔt)λ² − (2 − ω²Δt²)λ +
+    (1 − ξωΔt) has the root −1 at ωΔt = 2 whatever ξ: heavy stiffness-proportional damping (ξ = 0.4 at
+    ω_max) runs at 0.97 x 2/ω_max and diverges at 1.1 x."""
+    model = cantilever(elements=4, length=2.0, angle=np.pi / 2)
+    omega_max = np.sqrt(scipy.linalg.eigh(model.stiffness, model.mass_matrix, eigvals_only=True).max())
+    beta = 2 * 0.4 / omega_max
+    u0 = np.zeros(model.n_coordinates)
+    steps = 2000
+    outputs = make_outputs(model, ["B"])
+    limit = critical_step(model, "linear")
+    for factor, expected in ((0.97, "ok"), (1.1, "diverged")):
+        dt = factor * limit
+        ground = np.sin(2 * np.pi * 5.0 * dt * np.arange(steps + 1))[None]
+        result = run_many(model, "linear", "central-difference", outputs, ground, dt, u0, beta=beta)
+        assert result["status"][0] == expected, factor

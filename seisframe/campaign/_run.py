@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import hashlib
+import json
+import tomllib
 from dataclasses import dataclass
 
 import numpy as np
@@ -112,12 +114,11 @@ def _frequencies(variant, n_modes):
     return out
 
 
-def _check_explicit(campaign, variant, index, dt, pairs, force):
+def _check_explicit(campaign, variant, index, dt, force):
     if campaign.analysis.integrator != "central-difference":
         return np.nan
     a = campaign.analysis
-    limits = [critical_step(variant.model, a.formulation, variant.initial, al, be) for al, be in pairs]
-    limit = min(limits)
+    limit = critical_step(variant.model, a.formulation, variant.initial)
     if dt > limit and not (a.force or force):
         raise SeisframeError(
             f"analysis.dt: {dt:g} s is above the critical central-difference step {limit:.3g} s of variant "
@@ -155,12 +156,13 @@ def run_campaign(campaign_file, *, force=False, progress=None, workers=None, che
 
 
 def fingerprint(campaign_file, force=False) -> str:
-    """What a campaign's results depend on: its text, its record files (size and time), seisframe's
-    version and --force. A checkpoint made for another fingerprint is not resumed."""
+    """What a campaign's results depend on: its tables (all but [study]), its record files (size and
+    time), seisframe's version and --force. A checkpoint made for another fingerprint is not resumed."""
     from .. import __version__
 
+    tables = {k: v for k, v in tomllib.loads(campaign_file.text).items() if k != "study"}
     digest = hashlib.sha256()
-    digest.update(f"{__version__}\n{force}\n{campaign_file.text}".encode())
+    digest.update(f"{__version__}\n{force}\n{json.dumps(tables, sort_keys=True, default=str)}".encode())
     for spec in campaign_file.campaign.records:
         path = campaign_file.resolve(spec.file)
         stat = path.stat() if path.is_file() else None
@@ -257,7 +259,7 @@ def _run_dynamic(campaign_file, force, progress, workers, checkpoint):
         pairs, _ = tables[iv]
         if records:
             factors[iv] = scale_factors(cv.scale, records, v.first_period)
-        limits[iv] = _check_explicit(cv, v, iv, dt, pairs, force)
+        limits[iv] = _check_explicit(cv, v, iv, dt, force)
         ground = (factors[iv][:, :, None] * unit[None, :, :]).reshape(n_scale * n_record, -1)
         for idamp, (al, be) in enumerate(pairs):
             alpha[iv, idamp], beta[iv, idamp] = al, be

@@ -8,7 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 __all__ = [
     "Section", "Member", "FrameSpec", "DampingSpec", "RecordSpec", "ProcessingSpec", "ScaleSpec", "AnalysisSpec",
-    "OutputSpec", "Campaign",
+    "OutputSpec", "StudySpec", "Campaign",
 ]
 
 Point = tuple[float, float]
@@ -214,6 +214,62 @@ class OutputSpec(_Table):
         return periods
 
 
+Formulation = Literal["ancf", "linear"]
+Integrator = Literal["newmark", "hht", "central-difference", "modal"]
+
+
+class StudySpec(_Table):
+    """The grid of `seisframe study`: what is varied, and the scene it is measured on.
+
+    formulations, integrators: the settings are their Cartesian product with `refinement` and the
+    steps (`modal` only with `linear`). dt: steps of the implicit and modal integrators, s (default:
+    the campaign's step x [1/4, 1, 4]). critical_fraction: steps of central difference as fractions of
+    its critical step (a fraction above 1 is run and reported unstable). refinement: factors applied
+    to every member's `elements`. modes: modes kept by the modal integrator (default [analysis.modes];
+    a number above the frame's coordinates keeps them all). records: how many of the campaign's first
+    records make the scene. duration: s (default: the campaign's). min_time: s, each setting is timed
+    over enough runs to last at least this long.
+    """
+
+    formulations: list[Formulation] = ["ancf", "linear"]
+    integrators: list[Integrator] = ["newmark", "hht", "central-difference", "modal"]
+    dt: list[float] | None = None
+    critical_fraction: list[float] = [0.9]
+    refinement: list[int] = [1, 2]
+    modes: list[int] | None = None
+    records: int = Field(default=1, ge=1)
+    duration: float | None = Field(default=None, gt=0, allow_inf_nan=False)
+    min_time: float = Field(default=0.2, gt=0, le=60, allow_inf_nan=False)
+
+    @field_validator("formulations", "integrators", "dt", "critical_fraction", "refinement", "modes")
+    @classmethod
+    def _non_empty_unique(cls, values):
+        if values is None:
+            return values
+        if not values:
+            raise ValueError("must be a non-empty list")
+        for v in values:
+            if values.count(v) > 1:
+                raise ValueError(f"lists {v!r} twice")
+        return values
+
+    @field_validator("dt", "critical_fraction")
+    @classmethod
+    def _positive_steps(cls, values):
+        for v in values or []:
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"must be positive and finite, got {v}")
+        return values
+
+    @field_validator("refinement", "modes")
+    @classmethod
+    def _counts(cls, values):
+        for v in values or []:
+            if not 1 <= v <= 10_000:
+                raise ValueError(f"must be whole numbers from 1 to 10000, got {v}")
+        return values
+
+
 class Campaign(_Table):
     """A whole campaign file."""
 
@@ -227,6 +283,7 @@ class Campaign(_Table):
     scale: ScaleSpec = ScaleSpec()
     analysis: AnalysisSpec = AnalysisSpec()
     output: OutputSpec = OutputSpec()
+    study: StudySpec = StudySpec()
 
     @model_validator(mode="after")
     def _names_exist(self):

@@ -73,12 +73,16 @@ def rayleigh_coefficients(omega, zeta, modes):
     return 2.0 * zeta * wi * wj / (wi + wj), 2.0 * zeta / (wi + wj)
 
 
-def critical_step(model, formulation, u=None, alpha=0.0, beta=0.0):
-    """Largest stable central-difference step, s: ``(2/ω_max)(√(1+ξ²) − ξ)``, ξ the ratio at ω_max."""
+def critical_step(model, formulation, u=None):
+    """Largest stable central-difference step about the state u, s: ``2/ω_max``.
+
+    The kernel takes the velocity centred, ``(u₊ − u₋)/(2Δt)``, so damping enters the left-hand side
+    ``M/Δt² + C/(2Δt)``; a mode's characteristic equation
+    ``(1 + ξωΔt)λ² − (2 − ω²Δt²)λ + (1 − ξωΔt) = 0`` has the root λ = −1 at ωΔt = 2 whatever ξ, so the
+    limit is the undamped one (the ``(√(1+ξ²) − ξ)`` factor belongs to the explicit-velocity variant).
+    """
     omega, _, _ = natural_modes(model.mass_matrix, tangent_stiffness(model, formulation, u))
-    top = omega.max()
-    ratio = alpha / (2 * top) + beta * top / 2
-    return 2.0 / top * (np.sqrt(1 + ratio**2) - ratio)
+    return 2.0 / omega.max()
 
 
 def _empty_records(n_runs, n_records, outputs, n_reaction, quantities):

@@ -1,0 +1,82 @@
+"""The settings of a study: formulations × integrators × meshes × steps (and modes, for modal)."""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+from .._errors import SeisframeError
+
+__all__ = ["Setting", "DT_FACTORS", "study_steps", "expand_settings"]
+
+DT_FACTORS = (0.25, 1, 4)
+"""Default steps of the implicit and modal integrators: the campaign's step times these."""
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One way of solving the scene.
+
+    Attributes
+    ----------
+    formulation : {"ancf", "linear"}
+    integrator : {"newmark", "hht", "central-difference", "modal"}
+    refinement : int
+        Factor applied to every member's ``elements``.
+    dt : float or None
+        Step, s; None for central difference, whose step is `critical_fraction` of its critical step.
+    critical_fraction : float or None
+        Central difference only: the step as a fraction of the critical step.
+    modes : int
+        Modes kept (modal only; 0 otherwise).
+    """
+
+    formulation: str
+    integrator: str
+    refinement: int
+    dt: float | None = None
+    critical_fraction: float | None = None
+    modes: int = 0
+
+
+def study_steps(spec, base_dt):
+    """The steps (s) of the implicit and modal integrators: ``[study] dt`` or base_dt × DT_FACTORS."""
+    steps = spec.dt if spec.dt is not None else [base_dt * f for f in DT_FACTORS]
+    return sorted(float(s) for s in steps)
+
+
+def _for_integrator(formulation, integrator, refinement, spec, steps, default_modes):
+    if integrator == "modal" and formulation != "linear":
+        return []
+    if integrator == "central-difference":
+        return [Setting(formulation, integrator, refinement, critical_fraction=float(f))
+                for f in sorted(spec.critical_fraction)]
+    if integrator == "modal":
+        return [Setting(formulation, integrator, refinement, dt, modes=m)
+                for m in sorted(spec.modes or [default_modes]) for dt in steps]
+    return [Setting(formulation, integrator, refinement, dt) for dt in steps]
+
+
+def expand_settings(spec, base_dt, default_modes=6):
+    """Every setting of a ``[study]`` table, in the order formulation, integrator, mesh, step.
+
+    Parameters
+    ----------
+    spec : seisframe.config._schema.StudySpec
+    base_dt : float
+        The campaign's step, s.
+    default_modes : int
+        Modes kept by the modal integrator when ``[study] modes`` is not given.
+
+    Raises
+    ------
+    SeisframeError
+        When the grid is empty (modal asked for with ancf only).
+    """
+    steps = study_steps(spec, base_dt)
+    settings = []
+    for formulation, integrator, refinement in itertools.product(spec.formulations, spec.integrators,
+                                                                 sorted(spec.refinement)):
+        settings += _for_integrator(formulation, integrator, refinement, spec, steps, default_modes)
+    if not settings:
+        raise SeisframeError("study: the grid is empty (integrator 'modal' needs formulation 'linear')")
+    return settings

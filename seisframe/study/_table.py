@@ -1,0 +1,121 @@
+"""A study on disk: study.csv, study.nc (xarray along `setting`) and pareto.png, each written atomically."""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from .._errors import SeisframeError
+from ..store import write_dataset
+from ._plot import plot_pareto
+
+__all__ = ["VARIABLES", "study_dataset", "write_study", "default_folder"]
+
+VARIABLES = {  # column: (units, long_name)
+    "formulation": ("1", "formulation: ancf (large displacement) or linear"),
+    "integrator": ("1", "time integrator"),
+    "dt": ("s", "time step"),
+    "elements": ("1", "total elements of the frame"),
+    "refinement": ("1", "factor applied to every member's elements"),
+    "modes": ("1", "modes kept by the modal integrator (0: not a modal setting)"),
+    "steps": ("1", "time steps of one run"),
+    "seconds_per_run": ("s", "wall time of one run on one thread, kernels compiled (NaN: not ok)"),
+    "stable": ("1", "the run ended ok and, for central difference, dt is below the critical step"),
+    "status": ("1", "run status: ok, diverged or failed"),
+    "error_peak_displacement": ("1", "relative error of the peak displacement against the reference, worst component"),
+    "error_rms_displacement": ("1", "RMS displacement error over time relative to the RMS of the reference's motion"),
+    "reference": ("1", "what the errors are measured against"),
+    "reference_error_peak_displacement": ("1", "upper estimate of the reference's own peak displacement error"),
+    "reference_error_rms_displacement": ("1", "upper estimate of the reference's own RMS displacement error"),
+    "critical_step": ("s", "critical central-difference step of this mesh and formulation"),
+    "pareto": ("1", "on the Pareto front: no stable setting is both faster and more accurate (peak)"),
+}
+"""Units and long name of every column of the study table."""
+
+STRINGS = ("formulation", "integrator", "status", "reference")
+
+
+def _variable(table, name):
+    values = table[name].to_numpy()
+    if name in STRINGS:
+        return values.astype(str).astype(object)
+    return values.astype(bool) if name in ("stable", "pareto") else values
+
+
+def _attrs(study):
+    scene, ref = study.scene, study.reference
+    return {
+        "seisframe_version": __version__,
+        "campaign": scene.text,
+        "reference": ref.label,
+        "reference_step_change": list(ref.step_change),
+        "reference_mesh_change": list(ref.mesh_change),
+        "duration": scene.duration,
+        "records": ", ".join(r.name for r in scene.records) or "none (free vibration)",
+        "scale_factor": list(map(float, scene.factors)) if len(scene.factors) else [1.0],
+        "rayleigh_alpha": scene.alpha,
+        "rayleigh_beta": scene.beta,
+        "nodes": ", ".join(scene.nodes),
+        "scene": "variant 0, first damping entry, first scale, first [study] records records; "
+                 "displacement relative to the ground at the output nodes, every step",
+    }
+
+
+def study_dataset(study) -> xr.Dataset:
+    """The study table as an xarray Dataset along ``setting``, units and long_name on every variable."""
+    table = study.table
+    coords = {"setting": ("setting", np.arange(len(table)), {"units": "1", "long_name": "setting index"})}
+    for name in ("formulation", "integrator"):
+        coords[name] = ("setting", _variable(table, name), dict(zip(("units", "long_name"), VARIABLES[name])))
+    ds = xr.Dataset(coords=coords, attrs=_attrs(study))
+    for name in table.columns:
+        if name not in coords:
+            units, long_name = VARIABLES[name]
+            ds[name] = ("setting", _variable(table, name), {"units": units, "long_name": long_name})
+    return ds
+
+
+def default_folder(campaign_file) -> Path:
+    """Where a study goes by default: ``<stem>-study`` beside the campaign's ``[output] path``."""
+    target = campaign_file.resolve(campaign_file.campaign.output.path)
+    return target.parent / f"{target.stem}-study"
+
+
+def _atomic(path, write):
+    handle, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    os.close(handle)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def write_study(study, folder):
+    """Write ``study.csv``, ``study.nc`` and ``pareto.png`` into a folder (made if need be).
+
+    Returns
+    -------
+    list of Path
+        The three files.
+    """
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise SeisframeError(f"{folder}: cannot make the study folder ({error.strerror})") from None
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise SeisframeError("pareto.png needs matplotlib: pip install 'matplotlib>=3.7'") from None
+    nc = write_dataset(study_dataset(study), folder / "study.nc")
+    csv = _atomic(folder / "study.csv", lambda tmp: study.table.to_csv(tmp, index=False, float_format="%.6g"))
+    title = f"{study.scene.campaign.title or 'study'}\nerrors against {study.reference.label}"
+    png = _atomic(folder / "pareto.png", lambda tmp: plot_pareto(study.table, tmp, study.reference.error[0], title))
+    return [csv, nc, png]
