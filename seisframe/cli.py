@@ -139,6 +139,39 @@ def summary(result: Path = typer.Argument(..., help="A result file written by se
 
 
 @app.command()
+def plot(
+    result: Path = typer.Argument(..., help="A result file written by seisframe run."),
+    kind: str = typer.Argument(..., help="history | ida | spectrum | shape | modes."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="The PNG (default: <result stem>-<kind>.png beside it)."),
+    quantity: str = typer.Option("displacement", "--quantity", help="history, ida: displacement | velocity | acceleration | reaction."),
+    node: Optional[str] = typer.Option(None, "--node", help="history, ida: the node (default: the largest peak)."),
+    support: Optional[str] = typer.Option(None, "--support", help="history, ida of reaction: the support (default: the largest peak)."),
+    axis: str = typer.Option("x", "--axis", help="history, ida: the component, x | y."),
+    variant: Optional[int] = typer.Option(None, "--variant", help="The variant index (default 0)."),
+    damping: Optional[int] = typer.Option(None, "--damping", help="The damping index (default 0)."),
+    scale: Optional[int] = typer.Option(None, "--scale", help="history, shape: the scale index (default 0)."),
+    record: Optional[str] = typer.Option(None, "--record", help="history, shape: the record, a name or an index (default the first)."),
+    all_records: bool = typer.Option(False, "--all-records", help="history: every record (thin) and their median."),
+    time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),
+    magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes: the drawing factor (default: the largest displacement at 10 % of the frame, modes 15 %)."),
+    count: int = typer.Option(4, "--count", help="modes: how many modes."),
+    size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
+):
+    """Plot a result: a response history, IDA curves, the records' spectra, the deformed shape or the mode shapes."""
+    from .plots import Choice, PlotOptions, parse_size, plot_result
+
+    try:
+        options = PlotOptions(
+            quantity=quantity, node=node, support=support, axis=axis, all_records=all_records, time=time,
+            choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
+            count=count, size=parse_size(size))
+        written = plot_result(result, kind, output, options)
+    except SeisframeError as error:
+        _fail(error)
+    typer.echo(f"wrote {written}")
+
+
+@app.command()
 def study(
     campaign: Path = typer.Argument(..., help="The campaign file (TOML); its optional \\[study] table sets the grid."),
     output: Optional[Path] = typer.Option(

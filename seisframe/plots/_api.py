@@ -1,0 +1,130 @@
+"""``seisframe plot``: one entry point from a result file and a plot kind to a PNG."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .._errors import SeisframeError
+from ._figure import DEFAULT_SIZE, save_figure, tidy
+from ._history import plot_history
+from ._ida import plot_ida
+from ._modes import plot_modes
+from ._result import Choice, open_result
+from ._shape import plot_shape
+from ._spectrum import plot_spectrum
+
+__all__ = ["KINDS", "PlotOptions", "default_output", "draw", "plot_result"]
+
+KINDS = {
+    "history": plot_history,
+    "ida": plot_ida,
+    "spectrum": plot_spectrum,
+    "shape": plot_shape,
+    "modes": plot_modes,
+}
+"""Plot kind -> the function that draws it from a dataset, options and the file name."""
+
+
+@dataclass(frozen=True)
+class PlotOptions:
+    """What to plot, beside the kind.
+
+    Attributes
+    ----------
+    quantity : str
+        ``displacement`` (m), ``velocity`` (m/s), ``acceleration`` (m/s^2) or ``reaction`` (N).
+    node, support : str or None
+        Where (a support for a reaction); None: where the peak is largest.
+    axis : str
+        ``x`` or ``y``.
+    choice : Choice
+        The run: variant, damping, scale indices and record (name or index); None: the first.
+    all_records : bool
+        history: every record of the (variant, damping, scale), with their median.
+    time : float or None
+        shape: the time, s (the nearest stored one); None: that of the largest displacement.
+    magnify : float or None
+        shape, modes: drawing factor of the displacements; None: automatic.
+    count : int
+        modes: how many modes.
+    size : tuple of int
+        Width and height of the PNG, pixels.
+    """
+
+    quantity: str = "displacement"
+    node: str | None = None
+    support: str | None = None
+    axis: str = "x"
+    choice: Choice = field(default_factory=Choice)
+    all_records: bool = False
+    time: float | None = None
+    magnify: float | None = None
+    count: int = 4
+    size: tuple = DEFAULT_SIZE
+
+
+def _check_kind(kind):
+    """Refuse a kind that is not one of `KINDS`."""
+    if kind not in KINDS:
+        raise SeisframeError(f"unknown plot kind '{kind}' (one of {', '.join(KINDS)})")
+
+
+def default_output(result, kind):
+    """``<result stem>-<kind>.png`` beside the result."""
+    result = Path(result)
+    return result.with_name(f"{result.stem}-{kind}.png")
+
+
+def draw(ds, kind, options, name):
+    """The figure of one plot kind.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+    kind : str
+        One of `KINDS`.
+    options : PlotOptions
+    name : str
+        The result's file name, for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    _check_kind(kind)
+    return tidy(KINDS[kind](ds, options, name))
+
+
+def plot_result(result, kind, output=None, options=None):
+    """Draw one plot of a result file and write it as a PNG, atomically.
+
+    Parameters
+    ----------
+    result : str or Path
+        A result written by ``seisframe run``.
+    kind : str
+        One of `KINDS`.
+    output : str or Path, optional
+        The PNG (default: `default_output`).
+    options : PlotOptions, optional
+
+    Returns
+    -------
+    Path
+        The PNG written.
+
+    Raises
+    ------
+    SeisframeError
+        One line naming the file and what is wrong: not a result, a kind it cannot give, a node, record,
+        run or time that is not there.
+    """
+    result, options = Path(result), options or PlotOptions()
+    _check_kind(kind)
+    ds = open_result(result)
+    with ds:
+        try:
+            fig = draw(ds, kind, options, result.name)
+        except SeisframeError as error:
+            raise SeisframeError(f"{result}: {kind}: {error}") from None
+    return save_figure(fig, output if output is not None else default_output(result, kind))

@@ -1,0 +1,173 @@
+"""``seisframe plot RESULT history``: a response history at one node (or support), with the input beneath."""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._errors import SeisframeError
+from ._figure import BOLD, THIN, new_figure
+from ._result import RUN_AXES, choose_axis, choose_location, choose_run, history_variable
+
+__all__ = ["History", "history_data", "plot_history"]
+
+LEGEND_LIMIT = 10
+"""Records are named in the legend up to this many."""
+
+
+@dataclass(frozen=True)
+class History:
+    """The lines of a history plot.
+
+    Attributes
+    ----------
+    time : ndarray
+        (time,), s.
+    values : ndarray
+        (line, time): one run, or every record of one (variant, damping, scale), in the quantity's units.
+    names : list of str
+        The records of the lines (empty for one run).
+    median : ndarray or None
+        (time,): the median over the records (of those with a value at that time), or None for one run.
+    ground : ndarray or None
+        (line, time): the scaled ground acceleration of each line, m/s^2; None without records.
+    quantity, long_name, units, axis, where, run : str
+        What (and in words), in which units, which component, at which node or support (and why), of which
+        run(s).
+    """
+
+    time: np.ndarray
+    values: np.ndarray
+    names: list
+    median: np.ndarray | None
+    ground: np.ndarray | None
+    quantity: str
+    long_name: str
+    units: str
+    axis: str
+    where: str
+    run: str
+
+
+def _run_dims(variable, options):
+    """The run axes to choose along: all of them, or all but ``record`` for ``--all-records``."""
+    dims = [d for d in variable.dims if d in RUN_AXES]
+    if not options.all_records:
+        return dims
+    if "record" not in dims:
+        raise SeisframeError("--all-records: the result has no records (free vibration)")
+    if options.choice.record is not None:
+        raise SeisframeError("--record and --all-records: give one of them")
+    return [d for d in dims if d != "record"]
+
+
+def _ground(ds, index, all_records):
+    """The scaled input of the run(s), m/s^2, with the chosen variant's factor (the dataset keeps variant 0's)."""
+    if "ground_acceleration" not in ds:
+        return None
+    records = slice(None) if all_records else [index["record"]]
+    ground = ds["ground_acceleration"].isel(scale=index["scale"], record=records).values
+    factor = ds["scale_factor"].isel(scale=index["scale"], record=records).values  # (variant, record)
+    ratio = np.divide(factor[index["variant"]], factor[0], out=np.ones(factor.shape[1]), where=factor[0] != 0)
+    return ground * ratio[:, None]
+
+
+def _median(values):
+    """The median over the lines (axis 0), of those that are not NaN."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all records NaN at a time: a NaN median there
+        return np.nanmedian(values, axis=0)
+
+
+def history_data(ds, options):
+    """The histories a history plot draws.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dynamic result.
+    options : PlotOptions
+        Uses ``quantity``, ``node`` or ``support``, ``axis``, ``choice`` and ``all_records``.
+
+    Returns
+    -------
+    History
+    """
+    variable = history_variable(ds, options.quantity)
+    run = choose_run(ds, _run_dims(variable, options), options.choice, what=f"the {options.quantity}")
+    axis = choose_axis(ds, options.axis)
+    sub = variable.isel(run.index).sel(axis=axis)
+    dim, name, chosen = choose_location(sub, options.node, options.support, peaks=np.abs(sub).max("time"))
+    values = np.atleast_2d(sub.sel({dim: name}).transpose(..., "time").values)
+    names = [str(r) for r in ds["record"].values] if options.all_records else []
+    return History(
+        time=ds["time"].values, values=values, names=names,
+        median=_median(values) if options.all_records else None,
+        ground=_ground(ds, run.index, options.all_records),
+        quantity=options.quantity, long_name=variable.attrs.get("long_name", options.quantity),
+        units=variable.attrs.get("units", ""), axis=axis,
+        where=f"{dim} {name}" + ("" if chosen else f" (largest peak {axis})"),
+        run=run.label + (", every record" if options.all_records else ""))
+
+
+def _peak_label(time, values, units):
+    """Index and legend text of the largest absolute value (None if every value is NaN)."""
+    if not np.isfinite(values).any():
+        return None, "no finite value"
+    i = int(np.nanargmax(np.abs(values)))
+    return i, f"largest |value|: {values[i]:.4g} {units} at t = {time[i]:.4g} s"
+
+
+def _draw_response(ax, h):
+    """The response: one line and its peak, or thin lines per record and their median bold."""
+    if h.median is None:
+        ax.plot(h.time, h.values[0], color="tab:blue", linewidth=1.0, label=h.quantity)
+        i, label = _peak_label(h.time, h.values[0], h.units)
+        if i is not None:
+            ax.plot(h.time[i], h.values[0][i], "o", color="tab:red", markersize=5, label=label)
+    else:
+        named = len(h.names) <= LEGEND_LIMIT
+        for line, record in zip(h.values, h.names):
+            ax.plot(h.time, line, label=record if named else None, **THIN)
+        ax.plot(h.time, h.median, label=f"median of {len(h.names)} records", **BOLD)
+    ax.set_ylabel(f"{h.long_name}, {h.axis} ({h.units})")
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+    ax.legend(fontsize=7, loc="upper left")
+
+
+def _draw_ground(ax, h):
+    """The scaled ground acceleration of each line, m/s^2."""
+    style = THIN if h.median is not None else dict(linewidth=0.8, color="tab:gray")
+    for line in h.ground:
+        ax.plot(h.time, line, **style)
+    ax.set_ylabel("ground acc. (m/s^2)")
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+
+
+def plot_history(ds, options, name):
+    """Draw a response history (and the scaled ground acceleration beneath, on the same time axis).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dynamic result.
+    options : PlotOptions
+    name : str
+        The result's file name, for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    h = history_data(ds, options)
+    fig = new_figure(options.size)
+    if h.ground is None:
+        ax = bottom = fig.subplots()
+    else:
+        ax, bottom = fig.subplots(2, 1, sharex=True, height_ratios=[3, 1])
+        _draw_ground(bottom, h)
+    _draw_response(ax, h)
+    bottom.set_xlabel("time (s)")
+    ax.set_title(f"{name}: {h.quantity} ({h.axis}) at {h.where}\n{h.run}", fontsize=9, wrap=True)
+    return fig

@@ -1,0 +1,93 @@
+"""``seisframe plot RESULT modes``: the first mode shapes of a modal result, with their frequencies."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._errors import SeisframeError
+from ._figure import new_figure
+from ._frame import auto_magnification, draw_frame, frame_geometry
+from ._result import choose_run
+from ._shape import PARTIAL, check_magnify
+
+__all__ = ["MODE_FRACTION", "modes_shown", "plot_modes"]
+
+MODE_FRACTION = 0.15
+"""The automatic magnification draws each mode's largest component at this fraction of the frame size."""
+
+
+def modes_shown(ds, variant, count):
+    """The modes to draw: the first `count` with a finite frequency.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A modal result.
+    variant : int
+    count : int
+        At least 1.
+
+    Returns
+    -------
+    list of int
+        Indices along ``mode`` (mode number minus 1).
+    """
+    if count < 1:
+        raise SeisframeError(f"--count {count}: give at least 1 mode")
+    frequency = ds["frequency"].isel(variant=variant).values
+    return [m for m in range(len(frequency)) if np.isfinite(frequency[m])][:count]
+
+
+def _grid(n):
+    """Rows and columns of panels for `n` modes."""
+    columns = 2 if n == 4 else min(n, 3)
+    return math.ceil(n / columns), columns
+
+
+def _mode_title(number, frequency):
+    """Mode number and frequency (Hz)."""
+    return f"mode {number}: rigid-body (0 Hz)" if frequency == 0 else f"mode {number}: {frequency:.4g} Hz"
+
+
+def _draw_mode(ax, ds, variant, m, magnify, geometry):
+    """One mode shape on the reference frame, magnified."""
+    shape = ds["mode_shape"].isel(variant=variant, mode=m).transpose("node", "axis").values
+    position = ds["node_position"].transpose("node", "axis").values
+    factor = magnify or auto_magnification(position, shape, MODE_FRACTION)
+    draw_frame(ax, position, shape, factor, geometry, colour=f"C{m % 10}")
+    ax.set_title(_mode_title(int(ds["mode"].values[m]), float(ds["frequency"].values[variant, m])), fontsize=9)
+
+
+def plot_modes(ds, options, name):
+    """Draw the first mode shapes of one variant, each in its own panel with its frequency.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A modal result (``mode_shape(variant, mode, node, axis)``).
+    options : PlotOptions
+        Uses ``choice.variant``, ``count`` and ``magnify`` (m per unit of the shape; default automatic).
+    name : str
+        The result's file name, for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if "mode_shape" not in ds:
+        raise SeisframeError("needs a modal result (no mode_shape: run it with analysis.type = \"modal\")")
+    run = choose_run(ds, ["variant"], options.choice, what="the mode shapes")
+    variant, magnify = run.index["variant"], check_magnify(options.magnify)
+    modes, geometry = modes_shown(ds, variant, options.count), frame_geometry(ds)
+    fig = new_figure(options.size)
+    axes = fig.subplots(*_grid(max(len(modes), 1)), squeeze=False).ravel()
+    for ax, m in zip(axes, modes):
+        _draw_mode(ax, ds, variant, m, magnify, geometry)
+    for ax in axes[len(modes):]:
+        ax.set_visible(False)
+    drawn = f"× {magnify:.3g} m" if magnify else f"largest component at {MODE_FRACTION * 100:g} % of the frame size"
+    note = "" if geometry.complete else f"\n{PARTIAL}"
+    fig.suptitle(f"{name}: first {len(modes)} mode shapes about the initial state, {run.label}\n{drawn}{note}",
+                 fontsize=9, wrap=True)
+    return fig
