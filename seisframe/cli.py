@@ -1,4 +1,4 @@
-"""The command line: ``seisframe run | check | summary | study``."""
+"""The command line: ``seisframe run | check | summary | study | plot``."""
 from __future__ import annotations
 
 import sys
