@@ -102,17 +102,10 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
 @app.command()
 def summary(result: Path = typer.Argument(..., help="A result file written by seisframe run.")):
     """Print what a result holds: axes, run statuses and the median peak response over the records."""
-    import xarray as xr
+    from .store import open_result
 
     try:
-        if not result.is_file():
-            raise SeisframeError(f"{result}: no such file")
-        try:
-            ds = xr.open_dataset(result)
-        except Exception:  # netCDF-C's and xarray's own errors: not a readable netCDF file
-            raise SeisframeError(f"{result}: not a readable netCDF file") from None
-        if "seisframe_version" not in ds.attrs:
-            raise SeisframeError(f"{result}: not a seisframe result (no seisframe_version attribute)")
+        ds = open_result(result)
     except SeisframeError as error:
         _fail(error)
     with ds:

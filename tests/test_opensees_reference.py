@@ -171,7 +171,7 @@ def numpy_model(frame):
     dofs maps node name -> (position of x, position of y) in the free vector.
     Hinge nodes: each further member end gets its own rotation DOF and
     shares x, y with the node."""
-    coords, ndof = [], 0
+    ndof = 0
     node_dofs = {}
     for nm, p in frame["nodes"].items():
         node_dofs[nm] = [ndof, ndof + 1, ndof + 2]

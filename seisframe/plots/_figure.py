@@ -1,11 +1,10 @@
 """The figure of a plot (matplotlib's Agg canvas, imported only when drawing) and its atomic write."""
 from __future__ import annotations
 
-import os
 import re
-import tempfile
 from pathlib import Path
 
+from .._atomic import write_atomically
 from .._errors import SeisframeError
 
 __all__ = ["DPI", "DEFAULT_SIZE", "THIN", "BOLD", "parse_size", "new_figure", "tidy", "save_figure"]
@@ -98,16 +97,4 @@ def save_figure(fig, path):
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise SeisframeError(f"{path}: seisframe plot writes PNG files (name it *.png)")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-        os.close(handle)
-    except OSError as error:
-        raise SeisframeError(f"{path}: cannot write the plot ({error.strerror})") from None
-    try:
-        fig.savefig(tmp, format="png", dpi=DPI)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+    return write_atomically(path, lambda tmp: fig.savefig(tmp, format="png", dpi=DPI), "plot")

@@ -2,11 +2,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from .._errors import SeisframeError
+from ..store import open_result
 
 __all__ = ["RUN_AXES", "SCALE_UNITS", "QUANTITIES", "Choice", "Run", "open_result", "choose_run", "run_label",
            "scale_label", "choose_axis", "choose_location", "history_variable", "names_list"]
@@ -55,38 +55,6 @@ class Run:
 
     index: dict
     label: str
-
-
-def open_result(path):
-    """Open a result dataset written by ``seisframe run``.
-
-    Parameters
-    ----------
-    path : str or Path
-
-    Returns
-    -------
-    xarray.Dataset
-        Lazily loaded; the caller closes it.
-
-    Raises
-    ------
-    SeisframeError
-        The file is missing, not netCDF or not a seisframe result.
-    """
-    import xarray as xr
-
-    path = Path(path)
-    if not path.is_file():
-        raise SeisframeError(f"{path}: no such file")
-    try:
-        ds = xr.open_dataset(path)
-    except Exception:  # netCDF-C's and xarray's own errors: not a readable netCDF file
-        raise SeisframeError(f"{path}: not a readable netCDF file") from None
-    if "seisframe_version" not in ds.attrs:
-        ds.close()
-        raise SeisframeError(f"{path}: not a seisframe result (no seisframe_version attribute)")
-    return ds
 
 
 def names_list(values, limit=8):

@@ -1,5 +1,5 @@
 """The result dataset (xarray, netCDF4 on disk) and the checkpoint that makes a campaign resumable."""
 from ._checkpoint import Checkpoint, checkpoint_folder
-from ._dataset import build_dataset, write_dataset
+from ._dataset import build_dataset, open_result, write_dataset
 
-__all__ = ["build_dataset", "write_dataset", "Checkpoint", "checkpoint_folder"]
+__all__ = ["build_dataset", "write_dataset", "open_result", "Checkpoint", "checkpoint_folder"]

@@ -1,17 +1,16 @@
 """The result dataset of FORMATS.md, built from the campaign's arrays and written atomically."""
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from .. import __version__
+from .._atomic import write_atomically
 from .._errors import SeisframeError
 
-__all__ = ["build_dataset", "write_dataset"]
+__all__ = ["build_dataset", "write_dataset", "open_result"]
 
 RUN = ("variant", "damping", "scale", "record")
 HISTORY = {
@@ -169,17 +168,25 @@ def _record_coords(result):
 
 def write_dataset(ds: xr.Dataset, path) -> Path:
     """Write to netCDF4 atomically: a temporary file beside the target, renamed over it when complete."""
+    return write_atomically(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"), "result")
+
+
+def open_result(path) -> xr.Dataset:
+    """Open a result dataset written by ``seisframe run`` (lazily; the caller closes it).
+
+    Raises
+    ------
+    SeisframeError
+        The file is missing, not netCDF or not a seisframe result.
+    """
     path = Path(path)
+    if not path.is_file():
+        raise SeisframeError(f"{path}: no such file")
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-        os.close(handle)
-    except OSError as error:
-        raise SeisframeError(f"{path}: cannot write the result ({error.strerror})") from None
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+        ds = xr.open_dataset(path)
+    except Exception:  # netCDF-C's and xarray's own errors: not a readable netCDF file
+        raise SeisframeError(f"{path}: not a readable netCDF file") from None
+    if "seisframe_version" not in ds.attrs:
+        ds.close()
+        raise SeisframeError(f"{path}: not a seisframe result (no seisframe_version attribute)")
+    return ds

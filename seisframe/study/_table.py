@@ -1,14 +1,13 @@
 """A study on disk: study.csv, study.nc (xarray along `setting`) and pareto.png, each written atomically."""
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from .. import __version__
+from .._atomic import write_atomically
 from .._errors import SeisframeError
 from ..store import write_dataset
 from ._plot import plot_pareto
@@ -86,15 +85,7 @@ def default_folder(campaign_file) -> Path:
 
 
 def _atomic(path, write):
-    handle, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    os.close(handle)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+    return write_atomically(path, write, "study")
 
 
 def write_study(study, folder):
