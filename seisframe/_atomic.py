@@ -8,6 +8,12 @@ from ._errors import SeisframeError
 __all__ = ["write_atomically"]
 
 
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_atomically(path, write, what="file"):
     """Call ``write(temporary_path)``, then rename the temporary file over `path`.
 
@@ -36,6 +42,7 @@ def write_atomically(path, write, what="file"):
         raise SeisframeError(f"{path}: cannot write the {what} ({error.strerror})") from None
     try:
         write(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a result is an ordinary file
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

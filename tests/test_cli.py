@@ -246,3 +246,14 @@ def test_summary_of_something_else_is_one_line(tmp_path, name, expected):
     result = run_cli("summary", tmp_path / name)
     assert result.exit_code == 1
     assert expected in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_the_result_is_an_ordinary_file(tmp_path):
+    """Written through a private temporary file, the result still gets the usual permissions (umask)."""
+    import os
+
+    campaign = write(tmp_path, without_records(PORTAL, 'type = "modal"'))
+    assert run_cli("run", campaign).exit_code == 0
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (tmp_path / "out.nc").stat().st_mode & 0o777 == 0o666 & ~mask
