@@ -6,33 +6,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from typer.testing import CliRunner
 
-from seisframe.cli import app
+from campaigns import PORTAL_FRAME, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = ROOT.parent / "shared" / "checks" / "check_result.py"
 RECORD = ROOT / "data" / "records" / "peer-classic" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
 
-PORTAL = f"""
-title = "small portal"
-[sections.steel]
-E = 2.05e11
-A = 5.0e-3
-I = 5.0e-5
-rho = 7850.0
-[frame]
-nodes = {{ A = [0.0, 0.0], B = [0.0, 3.0], C = [4.0, 3.0], D = [4.0, 0.0] }}
-members = [
-  {{ from = "A", to = "B", section = "steel", elements = 2 }},
-  {{ from = "B", to = "C", section = "steel", elements = 2 }},
-  {{ from = "C", to = "D", section = "steel", elements = 2 }},
-]
-supports = {{ A = "fixed", D = "pinned" }}
-masses = {{ B = 500.0 }}
-loads = {{ C = [0.0, -1000.0] }}
-[variants]
-"sections.steel.I" = [5.0e-5, 1.0e-4]
+PORTAL = PORTAL_FRAME + f"""
 [damping]
 zeta = [0.02, 0.05]
 [[records]]
@@ -55,10 +36,6 @@ def without_records(text, analysis):
     head, rest = text.split("[[records]]")
     tail = rest.split("[output]")[1]
     return head + "[analysis]\n" + analysis + "\n[output]" + tail
-
-
-def run_cli(*args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def write(tmp_path, text, name="campaign.toml"):

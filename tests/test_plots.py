@@ -8,9 +8,8 @@ import numpy as np
 import pytest
 import xarray as xr
 from matplotlib.image import imread
-from typer.testing import CliRunner
 
-from seisframe.cli import app
+from campaigns import PORTAL_FRAME, run_cli
 from seisframe.plots import (Choice, PlotOptions, auto_magnification, frame_geometry, history_data, ida_curves,
                              shape_data, stopped_percentile)
 
@@ -21,25 +20,7 @@ CORRALITOS = RECORDS / "RSN753_LOMAP_CLS000-hor1.AT2"
 
 # the portal of test_cli.py, linear with modal superposition from the undeformed state: the fewest kernels
 # to compile, since the plots only read what a run stores
-PORTAL = f"""
-title = "small portal"
-[sections.steel]
-E = 2.05e11
-A = 5.0e-3
-I = 5.0e-5
-rho = 7850.0
-[frame]
-nodes = {{ A = [0.0, 0.0], B = [0.0, 3.0], C = [4.0, 3.0], D = [4.0, 0.0] }}
-members = [
-  {{ from = "A", to = "B", section = "steel", elements = 2 }},
-  {{ from = "B", to = "C", section = "steel", elements = 2 }},
-  {{ from = "C", to = "D", section = "steel", elements = 2 }},
-]
-supports = {{ A = "fixed", D = "pinned" }}
-masses = {{ B = 500.0 }}
-loads = {{ C = [0.0, -1000.0] }}
-[variants]
-"sections.steel.I" = [5.0e-5, 1.0e-4]
+PORTAL = PORTAL_FRAME + f"""
 [damping]
 zeta = [0.02]
 [[records]]
@@ -64,10 +45,6 @@ quantities = ["displacement", "velocity", "acceleration", "reaction"]
 
 MODAL = PORTAL.split("[[records]]")[0] + '[analysis]\ntype = "modal"\nformulation = "linear"\n[output]\nnodes = "all"\n'
 PNG = b"\x89PNG\r\n\x1a\n"
-
-
-def run_cli(*args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def _run(folder, text, name):

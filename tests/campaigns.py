@@ -1,0 +1,32 @@
+"""Pieces of campaign files and a CLI runner that several test modules share."""
+from typer.testing import CliRunner
+
+from seisframe.cli import app
+
+PORTAL_FRAME = """
+title = "small portal"
+[sections.steel]
+E = 2.05e11
+A = 5.0e-3
+I = 5.0e-5
+rho = 7850.0
+[frame]
+nodes = { A = [0.0, 0.0], B = [0.0, 3.0], C = [4.0, 3.0], D = [4.0, 0.0] }
+members = [
+  { from = "A", to = "B", section = "steel", elements = 2 },
+  { from = "B", to = "C", section = "steel", elements = 2 },
+  { from = "C", to = "D", section = "steel", elements = 2 },
+]
+supports = { A = "fixed", D = "pinned" }
+masses = { B = 500.0 }
+loads = { C = [0.0, -1000.0] }
+[variants]
+"sections.steel.I" = [5.0e-5, 1.0e-4]
+"""
+"""The FORMATS.md portal at 2 elements a member, two beam inertias: the [sections], [frame] and
+[variants] tables; a test adds the rest."""
+
+
+def run_cli(*args):
+    """Invoke ``seisframe`` in-process with these arguments (paths made strings)."""
+    return CliRunner().invoke(app, [str(a) for a in args])
