@@ -1,6 +1,6 @@
 """The one exception a user's mistake raises."""
 
-__all__ = ["SeisframeError"]
+__all__ = ["SeisframeError", "CampaignInterrupted"]
 
 
 class SeisframeError(Exception):
@@ -9,3 +9,20 @@ class SeisframeError(Exception):
     The message is one line that names what is wrong (the key, the node or the file); the CLI prints
     it and exits non-zero, never with a traceback.
     """
+
+
+class CampaignInterrupted(Exception):
+    """A campaign stopped by the user (Ctrl-C) part-way: what is finished is kept for a resume.
+
+    Attributes
+    ----------
+    done, total : int
+        Distinct runs finished (kept on disk) and in the campaign.
+    folder : Path
+        Where the finished runs are kept.
+    """
+
+    def __init__(self, done, total, folder):
+        super().__init__(f"interrupted: {done} of {total} runs are kept in {folder}; run the same command "
+                         "again to resume")
+        self.done, self.total, self.folder = done, total, folder

@@ -18,51 +18,115 @@ def _fail(error: SeisframeError):
     raise typer.Exit(code=1)
 
 
+class _RunProgress:
+    """`seisframe run`'s words while a campaign runs: a tqdm bar of runs on a terminal, a log line
+    at most every few seconds elsewhere, nothing with --quiet."""
+
+    LOG_EVERY = 5.0  # s between log lines when not on a terminal
+
+    def __init__(self, quiet: bool):
+        import time
+
+        self.quiet, self.tty = quiet, sys.stderr.isatty()
+        self.bar, self.done, self.total = None, 0, 0
+        self.clock, self.started, self.logged = time.monotonic, time.monotonic(), -np.inf
+
+    def _say(self, text):
+        if not self.quiet:
+            (self.bar.write if self.bar is not None else typer.echo)(text, **({} if self.bar else {"err": True}))
+
+    def planned(self, total, kept, discarded):
+        self.done, self.total = kept, total
+        words = f"{total} runs"
+        if kept:
+            words += f": {kept} kept from an earlier run, {total - kept} to run"
+        if discarded:
+            words += f"; {discarded} stored runs discarded (the campaign no longer has them)"
+        self._say(words)
+
+    def compiling(self):
+        self._say("compiling the kernels (once; cached on disk for the next runs)...")
+
+    def advance(self, runs, status):
+        self.done += runs
+        if self.quiet:
+            return
+        if self.tty:
+            if self.bar is None:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=self.total, initial=self.done - runs, unit="run", file=sys.stderr,
+                                dynamic_ncols=True)
+            self.bar.update(runs)
+        elif self.clock() - self.logged >= self.LOG_EVERY or self.done == self.total:
+            self.logged = self.clock()
+            elapsed = self.clock() - self.started
+            typer.echo(f"{self.done}/{self.total} runs ({elapsed:.0f} s)", err=True)
+
+    def writing(self, path):
+        self.close()
+        self._say(f"writing {path}")
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def _interrupted(message, progress=None):
+    """Ctrl-C: say what is kept and leave at once (running batches are not waited for)."""
+    import os
+
+    if progress is not None:
+        progress.close()
+    typer.echo(f"seisframe: {message}", err=True)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(130)
+
+
 @app.command()
 def run(
     campaign: Path = typer.Argument(..., help="The campaign file (TOML)."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Result file (default: the \\[output] path of the campaign)."),
     force: bool = typer.Option(False, "--force", help="Run central difference above its critical step."),
-    quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar."),
+    quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar or log lines."),
+    threads: Optional[int] = typer.Option(None, "--threads", min=1, help="Local threads (default: every core)."),
+    workers: Optional[int] = typer.Option(None, "--workers", min=1, help="Start a local Dask cluster of N worker processes and run there."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Send the batches to the Dask scheduler at ADDRESS (e.g. tcp://host:8786)."),
+    batch_size: Optional[int] = typer.Option(None, "--batch-size", min=1, help="Runs a batch (default: enough batches for every core)."),
 ):
     """Run a campaign and write its result dataset (netCDF4); run again with the same output to resume."""
-    from .campaign import fingerprint, run_campaign
+    from ._errors import CampaignInterrupted
+    from .campaign import dask_client, run_campaign
     from .config import load_campaign
-    from .store import Checkpoint, build_dataset, checkpoint_folder, write_dataset
 
+    progress = _RunProgress(quiet)
+    client = None
     try:
         cf = load_campaign(campaign)
-        target = output if output is not None else cf.resolve(cf.campaign.output.path)
-        bar = None
-        if not quiet and sys.stderr.isatty():
-            from tqdm import tqdm
-
-            bar = tqdm(total=len(cf.variants), unit="run set", file=sys.stderr)
-
-        def progress(done, total):
-            if bar is not None:
-                bar.total = total
-                bar.update(done - bar.n)
-
-        checkpoint = None
-        if cf.campaign.analysis.type == "dynamic":
-            checkpoint = Checkpoint(checkpoint_folder(target), fingerprint(cf, force))
-            if checkpoint.done():
-                typer.echo(f"resuming: {len(checkpoint.done())} run set(s) already done in {checkpoint.folder}", err=True)
-        result = run_campaign(cf, force=force, progress=progress, checkpoint=checkpoint)
-        if bar is not None:
-            bar.close()
-        written = write_dataset(build_dataset(result), target)
-        if checkpoint is not None:
-            checkpoint.remove()
+        if scheduler is not None or workers is not None:
+            client = dask_client(scheduler, workers)
+        report = run_campaign(cf, output, force=force, workers=threads, scheduler=client, batch_size=batch_size,
+                              progress=progress)
     except SeisframeError as error:
+        progress.close()
         _fail(error)
-    status = result.get("status")
-    summary = ""
-    if status is not None:
-        values, counts = np.unique(status.astype(str), return_counts=True)
-        summary = ", ".join(f"{c} {v}" for v, c in zip(values, counts))
-    typer.echo(f"wrote {written}" + (f" ({summary})" if summary else ""))
+    except CampaignInterrupted as stop:
+        _interrupted(str(stop), progress)
+    except KeyboardInterrupt:
+        _interrupted("interrupted before any run finished; nothing was written", progress)
+    finally:
+        if client is not None:
+            cluster = client.cluster if workers is not None else None
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    progress.close()
+    summary = ", ".join(f"{n} {status}" for status, n in report.statuses.items())
+    if report.kind == "dynamic":
+        summary += f"; {report.computed} run now, {report.kept} kept" if report.kept else ""
+    typer.echo(f"wrote {report.path}" + (f" ({summary})" if summary else ""))
 
 
 @app.command()

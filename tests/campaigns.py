@@ -30,3 +30,16 @@ loads = { C = [0.0, -1000.0] }
 def run_cli(*args):
     """Invoke ``seisframe`` in-process with these arguments (paths made strings)."""
     return CliRunner().invoke(app, [str(a) for a in args])
+
+
+_runs = iter(range(10**9))
+
+
+def run_dataset(campaign_file, **options):
+    """Run a campaign file to a fresh result file beside it and load the dataset (into memory)."""
+    import xarray as xr
+
+    from seisframe.campaign import run_campaign
+
+    report = run_campaign(campaign_file, campaign_file.folder / f"run-{next(_runs)}.nc", **options)
+    return xr.load_dataset(report.path)

@@ -4,10 +4,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from seisframe.campaign import run_campaign
 from seisframe.config import load_campaign
 from seisframe.records import read_record, response_spectrum, time_scale
-from seisframe.store import build_dataset
+
+from campaigns import run_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
 FAR = ROOT / "data" / "records" / "fema-p695-far-field"
@@ -50,7 +50,7 @@ path = "out.nc"
 
 def test_sa_scaling_hits_the_target_at_each_variants_first_period(tmp_path):
     cf = campaign(tmp_path, "sa = [1.0, 3.0]", variants='[variants]\n"frame.masses.B" = [100.0, 400.0]')
-    ds = build_dataset(run_campaign(cf))
+    ds = run_dataset(cf)
     assert ds.scale.attrs["kind"] == "sa"
     for iv in range(2):
         period = 1.0 / ds.frequency.values[iv, 0]
@@ -64,7 +64,7 @@ def test_sa_scaling_hits_the_target_at_each_variants_first_period(tmp_path):
 
 
 def test_intensity_measures_scale_with_the_input(tmp_path):
-    ds = build_dataset(run_campaign(campaign(tmp_path, "factor = [1.0, 2.0]")))
+    ds = run_dataset(campaign(tmp_path, "factor = [1.0, 2.0]"))
     np.testing.assert_allclose(ds.pga.values[0, 1], 2 * ds.pga.values[0, 0], rtol=1e-12)
     np.testing.assert_allclose(ds.arias_intensity.values[0, 1], 4 * ds.arias_intensity.values[0, 0], rtol=1e-12)
     np.testing.assert_allclose(ds.significant_duration.values[0, 1], ds.significant_duration.values[0, 0])
@@ -80,33 +80,33 @@ def test_intensity_measures_scale_with_the_input(tmp_path):
 
 
 def test_processing_is_applied_and_recorded(tmp_path):
-    plain = build_dataset(run_campaign(campaign(tmp_path, "factor = [1.0]")))
+    plain = run_dataset(campaign(tmp_path, "factor = [1.0]"))
     cf = campaign(tmp_path, "factor = [1.0]", processing="[processing]\nremove_mean = true\ntaper = 0.05\n"
                   "bandpass = [0.2, 20.0]")
-    ds = build_dataset(run_campaign(cf))
+    ds = run_dataset(cf)
     note = ds.attrs["record_processing"]
     assert "mean removed" in note and "taper of 0.05" in note and "band-pass 0.2-20 Hz" in note
     assert not np.allclose(ds.ground_acceleration.values, plain.ground_acceleration.values)
     # a taper alone brings the ends of the record to zero (the band-pass after it would smear them)
-    tapered = build_dataset(run_campaign(campaign(tmp_path, "factor = [1.0]", processing="[processing]\ntaper = 0.05")))
+    tapered = run_dataset(campaign(tmp_path, "factor = [1.0]", processing="[processing]\ntaper = 0.05"))
     assert tapered.ground_acceleration.values[0, 0, 0] == 0.0
     assert plain.ground_acceleration.values[0, 0, 0] != 0.0
 
 
 def test_time_axis_factor_compresses_the_record(tmp_path):
     cf = campaign(tmp_path, "factor = [1.0]\ntime = 0.5", analysis="")
-    ds = build_dataset(run_campaign(cf))
+    ds = run_dataset(cf)
     record = time_scale(read_record(FAR / RECORDS[0]), 0.5)
     # with dt = 0.01 s (the halved record's step is 0.005 s) the input is anti-alias resampled:
     # the PGA survives within the low-pass's effect, and the significant duration halves
-    full = build_dataset(run_campaign(campaign(tmp_path, "factor = [1.0]")))
+    full = run_dataset(campaign(tmp_path, "factor = [1.0]"))
     ratio = ds.significant_duration.values[0, 0, 0] / full.significant_duration.values[0, 0, 0]
     assert ratio == pytest.approx(0.5, rel=1e-9)
     assert record.dt == pytest.approx(0.005)
 
 
 def test_status_marks_every_run_and_axes_of_length_one_stay(tmp_path):
-    ds = build_dataset(run_campaign(campaign(tmp_path, "pga = [1.0]")))
+    ds = run_dataset(campaign(tmp_path, "pga = [1.0]"))
     assert ds.status.dims == ("variant", "damping", "scale", "record")
     assert ds.status.shape == (1, 1, 1, 2)
     assert set(ds.status.values.ravel()) == {"ok"}
@@ -115,7 +115,7 @@ def test_status_marks_every_run_and_axes_of_length_one_stay(tmp_path):
 def test_record_metadata_is_kept(tmp_path):
     import pandas as pd
 
-    ds = build_dataset(run_campaign(campaign(tmp_path, "factor = [1.0]")))
+    ds = run_dataset(campaign(tmp_path, "factor = [1.0]"))
     meta = pd.read_csv(FAR / "metadata.csv").set_index("file").loc[RECORDS]
     assert list(ds.record_npts.values) == list(meta.npts)
     assert list(ds.record_dt.values) == list(meta.dt)
@@ -128,40 +128,7 @@ def test_kernels_compile_once_for_every_run(tmp_path):
     """Two campaigns of different frames, formulations and integrators reuse the same compiled kernels."""
     from seisframe.solvers import implicit_run
 
-    run_campaign(campaign(tmp_path, "factor = [1.0, 2.0]"))
-    run_campaign(campaign(tmp_path, "pga = [1.0]", variants='[variants]\n"frame.members.0.elements" = [1, 3]'))
-    run_campaign(campaign(tmp_path, "pga = [1.0]", analysis='integrator = "hht"'))
+    run_dataset(campaign(tmp_path, "factor = [1.0, 2.0]"))
+    run_dataset(campaign(tmp_path, "pga = [1.0]", variants='[variants]\n"frame.members.0.elements" = [1, 3]'))
+    run_dataset(campaign(tmp_path, "pga = [1.0]", analysis='integrator = "hht"'))
     assert len(implicit_run.signatures) == 1
-
-
-def test_an_interrupted_campaign_resumes_without_redoing_finished_runs(tmp_path, monkeypatch):
-    import seisframe.campaign._run as runner
-    from seisframe.campaign import fingerprint
-    from seisframe.store import Checkpoint
-
-    cf = campaign(tmp_path, "factor = [1.0, 2.0]", variants='[variants]\n"frame.masses.B" = [100.0, 400.0]')
-    whole = build_dataset(run_campaign(cf))
-
-    class Interrupted(Exception):
-        pass
-
-    def stop_after_first(done, total):
-        if done == 1:
-            raise Interrupted
-
-    folder = tmp_path / "out.nc.partial"
-    with pytest.raises(Interrupted):
-        run_campaign(cf, progress=stop_after_first, checkpoint=Checkpoint(folder, fingerprint(cf)))
-    assert Checkpoint(folder, fingerprint(cf)).done() == ["variant-0-damping-0"]
-
-    calls = []
-    real = runner.run_many
-    monkeypatch.setattr(runner, "run_many", lambda *a, **k: calls.append(1) or real(*a, **k))
-    resumed = build_dataset(run_campaign(cf, checkpoint=Checkpoint(folder, fingerprint(cf))))
-    assert len(calls) == 1  # only variant 1 ran again
-    for name in ("displacement", "acceleration", "status"):
-        np.testing.assert_array_equal(resumed[name].values, whole[name].values)
-
-    # another campaign text: the checkpoint is not reused
-    other = campaign(tmp_path, "factor = [1.0, 3.0]", variants='[variants]\n"frame.masses.B" = [100.0, 400.0]')
-    assert Checkpoint(folder, fingerprint(other)).done() == []

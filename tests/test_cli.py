@@ -58,7 +58,8 @@ def test_run_writes_the_dataset_of_formats(tmp_path):
     check_result(out)
     with xr.open_dataset(out) as ds:
         assert dict(ds.sizes) == {"variant": 2, "damping": 2, "scale": 2, "record": 1, "time": 301, "node": 4,
-                                  "axis": 2, "support": 2, "mode": 6, "period": 100}
+                                  "axis": 2, "support": 2, "mode": 6, "period": 100,
+                                  "mesh_node": 7, "element": 6, "element_end": 2, "member": 3, "hinge": 0}
         assert list(ds["sections.steel.I"].values) == [5.0e-5, 1.0e-4]
         assert ds["scale"].attrs["kind"] == "pga"
         assert (ds.status.values == "ok").all()
@@ -188,15 +189,12 @@ def test_run_resumes_and_cleans_its_checkpoint(tmp_path):
     assert not folder.exists()
     with xr.open_dataset(tmp_path / "out.nc") as ds:
         first = ds.displacement.values
-    # a checkpoint left by an interrupted run of the same campaign is used, then removed
-    from seisframe.campaign import fingerprint
-    from seisframe.config import load_campaign
-    from seisframe.store import Checkpoint
-
-    cf = load_campaign(campaign)
-    Checkpoint(folder, fingerprint(cf))  # an empty one, as after a stop before the first run set
+    # run again: every run is found finished in the result, none is redone; an empty checkpoint
+    # folder (as after a stop before the first batch) is used, then removed
+    folder.mkdir()
     result = run_cli("run", campaign)
     assert result.exit_code == 0 and not folder.exists()
+    assert "0 run now, 8 kept" in result.stdout
     with xr.open_dataset(tmp_path / "out.nc") as ds:
         np.testing.assert_array_equal(ds.displacement.values, first)
 

@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from seisframe.campaign import prepare_variant, run_campaign
+from seisframe.campaign import prepare_variant
 from seisframe.config import load_campaign
-from seisframe.store import build_dataset, write_dataset
+from seisframe.store import write_dataset
+
+from campaigns import run_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = sorted((ROOT / "configs").glob("*.toml"))
@@ -48,7 +50,7 @@ def test_crane_is_tuned_to_the_paper():
 
 def test_crane_runs_end_to_end(tmp_path):
     cf = shortened(ROOT / "configs" / "crane.toml", tmp_path, 1.0)
-    ds = build_dataset(run_campaign(cf))
+    ds = run_dataset(cf)
     out = write_dataset(ds, tmp_path / "crane.nc")
     check_result(out)
     with xr.open_dataset(out) as ds:
@@ -63,7 +65,7 @@ def test_crane_runs_end_to_end(tmp_path):
 def test_pendulum_falls_and_swings(tmp_path):
     """Paper §4.2: a mechanism (one rigid-body mode) released from rest; the corner K falls below O."""
     cf = shortened(ROOT / "configs" / "pendulum.toml", tmp_path, 0.3)
-    ds = build_dataset(run_campaign(cf))
+    ds = run_dataset(cf)
     out = write_dataset(ds, tmp_path / "pendulum.nc")
     check_result(out)
     with xr.open_dataset(out) as ds:

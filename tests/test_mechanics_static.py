@@ -12,13 +12,15 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from seisframe import SeisframeError
-from seisframe.campaign import prepare_variant, run_campaign
+from seisframe.campaign import prepare_variant
 from seisframe.config import FrameSpec, Section, load_campaign
 from seisframe.model import build_model
 from seisframe.model._element import (element_bending_stiffness, element_gravity_load, element_mass_matrix,
                                       shape_functions)
 from seisframe.model._frame import axial_tangent
 from seisframe.solvers import equilibrium, natural_modes
+
+from campaigns import run_dataset
 
 STEEL = dict(E=2.05e11, A=5e-3, I=5e-5, rho=7850.0)  # the FORMATS.md section
 
@@ -421,9 +423,9 @@ def portal_statics():
 def test_static_campaign_reactions_balance_the_loads(tmp_path, formulation):
     path = tmp_path / "portal.toml"
     path.write_text(textwrap.dedent(PORTAL_TOML.format(formulation=formulation)))
-    result = run_campaign(load_campaign(path))
-    assert result["supports"] == ["A", "D"]
-    reaction = result["reaction"][0]  # (support, axis)
+    ds = run_dataset(load_campaign(path))
+    assert list(ds.support.values) == ["A", "D"]
+    reaction = ds.reaction.values[0]  # (support, axis)
     expected, fx, fy = portal_statics()
     scale = abs(fy)
     # force balance is exact in either formulation, to the Newton tolerance (1e-10 of the force level)

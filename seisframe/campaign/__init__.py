@@ -1,6 +1,13 @@
-"""Campaigns: the grid of variants, damping, scales and records, run on the local cores."""
+"""Campaigns: the grid of variants × damping × scale × record, planned, batched and run to a result file."""
+from ._batch import BatchResult, BatchTask, run_batch
 from ._inputs import read_inputs, scale_factors, time_grid, unit_ground
-from ._run import Variant, damping_table, fingerprint, output_nodes, prepare_variant, run_campaign
+from ._plan import DynamicPlan, plan_dynamic
+from ._run import CampaignReport, Progress, output_path, run_campaign
+from ._schedule import dask_client, execute
+from ._variants import Variant, damping_table, mesh_layout, output_nodes, prepare_variant
 
-__all__ = ["read_inputs", "scale_factors", "time_grid", "unit_ground", "Variant", "damping_table", "output_nodes",
-           "prepare_variant", "run_campaign", "fingerprint"]
+__all__ = [
+    "run_campaign", "CampaignReport", "Progress", "output_path", "plan_dynamic", "DynamicPlan", "BatchTask",
+    "BatchResult", "run_batch", "execute", "dask_client", "read_inputs", "scale_factors", "time_grid", "unit_ground",
+    "Variant", "damping_table", "mesh_layout", "output_nodes", "prepare_variant",
+]

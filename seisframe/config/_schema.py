@@ -198,12 +198,14 @@ Quantity = Literal["displacement", "velocity", "acceleration", "reaction"]
 
 
 class OutputSpec(_Table):
-    """Where the result goes (relative to the campaign file), which nodes and quantities, how often."""
+    """Where the result goes (relative to the campaign file), which nodes and quantities, how often,
+    and whether the histories are kept (`histories = false`: peaks only, for campaigns of 10^4-10^5 runs)."""
 
     path: str = "results.nc"
     nodes: list[str] | Literal["all"] | None = None  # None: the frame's named nodes
     quantities: list[Quantity] = ["displacement", "acceleration"]
     every: int = Field(default=1, ge=1)
+    histories: bool = True  # False: peaks, status and everything without a time axis only
     spectrum_periods: list[float] | None = None  # s; default: 100 periods from 0.01 to 10 s
 
     @field_validator("spectrum_periods")

@@ -1,22 +1,28 @@
-"""Finished run sets kept beside the result while a campaign runs, so an interrupted one resumes.
+"""Finished runs kept while a campaign runs, found again by what they depend on; one writer at a time.
 
-A run set is one variant × damping: every scale and record of it, the unit the campaign runs at once.
-Each is written to its own ``.npz`` in the checkpoint folder (temporary file, then rename: a piece is
-whole or absent) the moment it is done. The folder holds the campaign's fingerprint; a changed campaign
-(text, record files, seisframe version) starts afresh. The final result is written atomically and the
-folder removed, so a good result is never replaced by a half-written one.
+Each finished batch of runs is written at once to its own ``.npz`` in ``OUT.nc.partial/`` (temporary
+file, then rename: a piece is whole or absent), with the key of each run (a fingerprint of its model,
+damping, record, scale and analysis settings). A campaign run again with the same output finds its
+finished runs there, and in the previous result at ``OUT.nc`` (which stores ``run_key``), by key: an
+extended campaign, or one changed on one axis, redoes only the runs whose keys are new. The folder
+holds a lock (``fcntl.flock``, released by the system when its process ends, however it ends), so a
+second ``seisframe run`` on the same output is refused while the first is writing.
 """
 from __future__ import annotations
 
+import fcntl
 import os
 import shutil
+import socket
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .._errors import SeisframeError
+from ..vocabulary import peak_name
 
-__all__ = ["Checkpoint", "checkpoint_folder"]
+__all__ = ["checkpoint_folder", "RunStore", "Finished"]
 
 
 def checkpoint_folder(result_path) -> Path:
@@ -25,51 +31,187 @@ def checkpoint_folder(result_path) -> Path:
     return result_path.with_name(result_path.name + ".partial")
 
 
-class Checkpoint:
-    """The finished run sets of one campaign, on disk.
+@dataclass(frozen=True)
+class Finished:
+    """Where the finished run of `key` is: a piece of the checkpoint (`source` its path, `at` the row)
+    or the previous result (`source` its path, `at` the run's index in its run grid)."""
+
+    key: str
+    source: Path
+    at: object
+    in_result: bool
+
+
+class RunStore:
+    """The finished runs of one output: the checkpoint pieces and the previous result.
+
+    Use as a context manager: entering makes the folder and takes the lock; leaving releases it and,
+    when `finish` was called, removes the folder.
 
     Parameters
     ----------
-    folder : path
-        Where the pieces go.
-    fingerprint : str
-        What the campaign is; pieces of another fingerprint are discarded.
+    result_path : path
+        The campaign's output file.
     """
 
-    def __init__(self, folder, fingerprint: str):
-        self.folder = Path(folder)
+    def __init__(self, result_path):
+        self.result_path = Path(result_path)
+        self.folder = checkpoint_folder(result_path)
+        self._lock = None
+        self._finished = False
+        self._made_folder = False
+
+    # -- the lock ---------------------------------------------------------------------------------
+    def __enter__(self):
         try:
+            self._made_folder = not self.folder.is_dir()
             self.folder.mkdir(parents=True, exist_ok=True)
-            stamp = self.folder / "fingerprint"
-            if not stamp.is_file() or stamp.read_text() != fingerprint:
-                for piece in self.folder.glob("*.npz"):
-                    piece.unlink()
-                stamp.write_text(fingerprint)
+            handle = open(self.folder / "lock", "a+")
         except OSError as error:
             raise SeisframeError(f"{self.folder}: cannot keep the checkpoint ({error.strerror})") from None
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            handle.close()
+            raise SeisframeError(f"{self.result_path}: another seisframe run is writing it ({holder}); "
+                                 "wait for it to finish or stop it") from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"pid {os.getpid()} on {socket.gethostname()}")
+        handle.flush()
+        self._lock = handle
+        return self
 
-    def _path(self, key):
-        return self.folder / f"{key}.npz"
+    def __exit__(self, *exc):
+        if self._finished or (self._made_folder and not self.pieces()):
+            shutil.rmtree(self.folder, ignore_errors=True)  # nothing worth keeping: leave nothing behind
+        if self._lock is not None:
+            self._lock.close()
+            self._lock = None
+        return False
 
-    def done(self):
-        """Keys of the finished run sets."""
-        return sorted(p.stem for p in self.folder.glob("*.npz"))
+    def finish(self):
+        """The result is written: the folder goes when the store is left."""
+        self._finished = True
 
-    def load(self, key):
-        """The arrays of a finished run set, or None."""
-        path = self._path(key)
-        if not path.is_file():
-            return None
-        with np.load(path, allow_pickle=False) as data:
-            return {name: data[name] for name in data.files}
+    # -- the pieces -------------------------------------------------------------------------------
+    def pieces(self):
+        """The checkpoint's piece files."""
+        return sorted(p for p in self.folder.glob("*.npz") if not p.name.endswith(".tmp.npz"))
 
-    def save(self, key, arrays):
-        """Keep a finished run set (whole or not at all)."""
-        path = self._path(key)
-        tmp = path.with_name(path.stem + ".tmp.npz")
+    def save(self, name, keys, status, peaks, histories=None):
+        """Keep a finished batch at once (whole or not at all).
+
+        Parameters
+        ----------
+        name : str
+            The piece's file stem (unique per batch).
+        keys, status : ndarray (runs,) of str
+        peaks : dict of str to ndarray (runs, width, 2)
+        histories : dict of str to ndarray (runs, time, width, 2), optional
+        """
+        arrays = {"keys": np.asarray(keys, dtype=str), "status": np.asarray(status, dtype=str)}
+        arrays.update({peak_name(q): v for q, v in peaks.items()})
+        arrays.update({f"history_{q}": v for q, v in (histories or {}).items()})
+        path = self.folder / f"{name}.npz"
+        tmp = self.folder / f"{name}.tmp.npz"
         np.savez(tmp, **arrays)
         os.replace(tmp, path)
 
-    def remove(self):
-        """Drop the folder once the result is written."""
-        shutil.rmtree(self.folder, ignore_errors=True)
+    def finished(self, wanted):
+        """Where each wanted run key is already done, and how many stored runs are not wanted.
+
+        Parameters
+        ----------
+        wanted : set of str
+
+        Returns
+        -------
+        found : dict of str to Finished
+        discarded : int
+            Runs kept on disk whose keys the campaign no longer has.
+        """
+        found, discarded = {}, 0
+        for key, at in _result_keys(self.result_path):
+            if key in wanted:
+                found[key] = Finished(key, self.result_path, at, True)
+            else:
+                discarded += 1
+        for piece in self.pieces():
+            try:
+                with np.load(piece, allow_pickle=False) as data:
+                    keys = data["keys"]
+            except (OSError, ValueError, KeyError):
+                continue  # not a piece of ours
+            for row, key in enumerate(keys.astype(str)):
+                if key in wanted:
+                    found[key] = Finished(key, piece, row, False)
+                else:
+                    discarded += 1
+        return found, discarded
+
+
+def _result_keys(path):
+    """(key, run index) of every run of a previous result at path; nothing if there is none."""
+    if not Path(path).is_file():
+        return []
+    import netCDF4
+
+    try:
+        with netCDF4.Dataset(path) as nc:
+            if "run_key" not in nc.variables:
+                return []
+            keys = np.asarray(nc.variables["run_key"][...]).astype(str)
+    except OSError:
+        return []
+    return [(key, np.unravel_index(flat, keys.shape)) for flat, key in enumerate(keys.reshape(-1))]
+
+
+def read_finished(finished: list, quantities, histories: bool):
+    """Status, peaks and (optionally) histories of finished runs, grouped by the file they are in.
+
+    Parameters
+    ----------
+    finished : list of Finished
+    quantities : sequence of str
+    histories : bool
+
+    Yields
+    ------
+    (Finished, str, dict, dict)
+        The run, its status, its peaks (quantity: (width, 2)) and its histories (quantity: (time,
+        width, 2), empty unless `histories`).
+    """
+    by_source = {}
+    for f in finished:
+        by_source.setdefault(f.source, []).append(f)
+    for source, runs in by_source.items():
+        if runs[0].in_result:
+            yield from _read_result_runs(source, runs, quantities, histories)
+        else:
+            yield from _read_piece_runs(source, runs, quantities, histories)
+
+
+def _read_piece_runs(path, runs, quantities, histories):
+    with np.load(path, allow_pickle=False) as data:
+        status = data["status"].astype(str)
+        peaks = {q: data[peak_name(q)] for q in quantities}
+        history = {q: data[f"history_{q}"] for q in quantities} if histories else {}
+    for f in runs:
+        yield f, status[f.at], {q: v[f.at] for q, v in peaks.items()}, {q: v[f.at] for q, v in history.items()}
+
+
+def _read_result_runs(path, runs, quantities, histories):
+    import netCDF4
+
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_mask(False)
+        shape = nc.variables["run_key"].shape
+        status = np.asarray(nc.variables["status"][...]).astype(str).reshape(shape)
+        peaks = {q: np.asarray(nc.variables[peak_name(q)][...]) for q in quantities}
+        for f in runs:
+            at = tuple(int(i) for i in f.at)
+            history = {q: np.asarray(nc.variables[q][at]) for q in quantities} if histories else {}
+            yield f, status[at], {q: v[at] for q, v in peaks.items()}, history

@@ -1,6 +1,13 @@
-"""The result dataset of FORMATS.md, built from the campaign's arrays and written atomically."""
+"""The result dataset of FORMATS.md, built from the campaign's typed results and written atomically.
+
+Static and modal results are small and built whole in memory (`build_dataset`). A dynamic result is
+written in two passes into one temporary file (`write_dynamic`): xarray writes everything without a
+time axis, then netCDF4 streams each run's histories into its own chunk, so the campaign's
+histories are never held in memory at once; the file is renamed over the target when complete.
+"""
 from __future__ import annotations
 
+import platform
 from pathlib import Path
 
 import numpy as np
@@ -9,165 +16,225 @@ import xarray as xr
 from .. import __version__
 from .._atomic import write_atomically
 from .._errors import SeisframeError
+from ..vocabulary import MEASURES, QUANTITIES, RUN_DIMS, attributes, peak_name
+from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, StaticResult
 
-__all__ = ["build_dataset", "write_dataset", "open_result"]
-
-RUN = ("variant", "damping", "scale", "record")
-HISTORY = {
-    "displacement": ("m", "displacement relative to the ground"),
-    "velocity": ("m/s", "velocity relative to the ground"),
-    "acceleration": ("m/s^2", "absolute acceleration"),
-    "reaction": ("N", "support reaction force"),
-}
+__all__ = ["build_dataset", "dynamic_dataset", "write_dataset", "write_dynamic", "open_result", "provenance"]
 
 
-def _variant_coords(result, n_var):
-    coords = {"variant": ("variant", np.arange(n_var))}
-    for k, key in enumerate(result["variant_keys"]):
-        values = [v[k] for v in result["variant_values"]]
+def provenance() -> dict:
+    """What made a result: the versions of seisframe and its numerical stack, the platform, fastmath."""
+    import netCDF4
+    import numba
+
+    from .._jit import FASTMATH
+
+    return {
+        "seisframe_version": __version__,
+        "numba_version": numba.__version__,
+        "numpy_version": np.__version__,
+        "xarray_version": xr.__version__,
+        "netcdf4_version": netCDF4.__version__,
+        "python_version": platform.python_version(),
+        "platform": platform.platform(),
+        "fastmath": int(FASTMATH),
+    }
+
+
+def _variant_coords(frame: FrameInfo):
+    coords = {"variant": ("variant", np.arange(frame.frequency.shape[0]))}
+    for k, key in enumerate(frame.variant_keys):
+        values = [v[k] for v in frame.variant_values]
         coords[key] = ("variant", np.array(values, dtype=object if isinstance(values[0], str) else None))
     return coords
 
 
-def _attrs(result):
-    a = result["analysis"]
+def _names(values):
+    return np.array(list(values), dtype=object)
+
+
+def _layout_coords(layout: MeshLayout):
+    """The mesh as coordinates: nodes, elements, members, support kinds, hinges."""
+    members = [f"{a}-{b}" for a, b, _ in layout.members]
     return {
-        "seisframe_version": __version__,
-        "campaign": result["campaign_text"],
-        "analysis_type": a.type,
-        "formulation": a.formulation,
-        "integrator": a.integrator,
-        "initial": a.initial,
+        "mesh_node": ("mesh_node", _names(layout.node_names), {"long_name": "every node of the mesh"}),
+        "mesh_node_position": (("mesh_node", "axis"), layout.node_position,
+                               {"units": "m", "long_name": "reference position of the mesh node (variant 0)"}),
+        "element_node": (("element", "element_end"), layout.element_nodes.astype(np.int32),
+                         {"long_name": "mesh node (index along mesh_node) at each end of the element"}),
+        "element_end": ("element_end", _names(["A", "B"])),
+        "element_member": ("element", layout.element_member.astype(np.int32),
+                           {"long_name": "member (index along member) the element belongs to"}),
+        "member": ("member", _names(members), {"long_name": "member, from-to"}),
+        "member_start": ("member", _names(a for a, _, _ in layout.members)),
+        "member_end": ("member", _names(b for _, b, _ in layout.members)),
+        "member_elements": ("member", np.array([n for *_, n in layout.members], dtype=np.int32)),
+        "support": ("support", _names(layout.supports)),
+        "support_kind": ("support", _names(layout.supports.values()), {"long_name": "fixed | pinned | roller"}),
+        "hinge": ("hinge", _names(layout.hinges), {"long_name": "nodes where members meet through a revolute joint"}),
     }
 
 
-def _base(result):
-    n_var = result["frequency"].shape[0]
+def _attrs(frame: FrameInfo):
+    a = frame.analysis
+    return {**provenance(), "campaign": frame.campaign_text, "analysis_type": frame.kind,
+            "formulation": a.formulation, "integrator": a.integrator, "initial": a.initial}
+
+
+def _base(frame: FrameInfo) -> xr.Dataset:
     ds = xr.Dataset(coords={
-        **_variant_coords(result, n_var),
-        "node": ("node", np.array(result["nodes"], dtype=object)),
-        "axis": ("axis", np.array(["x", "y"], dtype=object)),
-        "mode": ("mode", np.arange(1, result["frequency"].shape[1] + 1)),
-        "node_position": (("node", "axis"), result["node_position"],
+        **_variant_coords(frame),
+        "node": ("node", _names(frame.nodes)),
+        "axis": ("axis", _names(["x", "y"])),
+        "mode": ("mode", np.arange(1, frame.frequency.shape[1] + 1)),
+        "node_position": (("node", "axis"), frame.node_position,
                           {"units": "m", "long_name": "reference position of the node (variant 0)"}),
-    }, attrs=_attrs(result))
-    ds["frequency"] = (("variant", "mode"), result["frequency"],
-                       {"units": "Hz", "long_name": "natural frequency about the initial state (0: rigid-body mode)"})
+        **_layout_coords(frame.layout),
+    }, attrs=_attrs(frame))
+    ds["frequency"] = (("variant", "mode"), frame.frequency, attributes("frequency"))
     return ds
 
 
 def build_dataset(result) -> xr.Dataset:
-    """The xarray dataset of one campaign's result (see FORMATS.md)."""
-    ds = _base(result)
-    if result["kind"] == "static":
-        ds["displacement"] = (("variant", "node", "axis"), result["displacement"],
-                              {"units": "m", "long_name": "static displacement under gravity and loads"})
-        ds = ds.assign_coords(support=("support", np.array(result["supports"], dtype=object)))
-        ds["reaction"] = (("variant", "support", "axis"), result["reaction"],
+    """The dataset of a static or modal result (see FORMATS.md); a dynamic one: `dynamic_dataset`."""
+    if isinstance(result, DynamicResult):
+        return dynamic_dataset(result)
+    ds = _base(result.frame)
+    if isinstance(result, StaticResult):
+        ds["displacement"] = (("variant", "node", "axis"), result.displacement, attributes("static_displacement"))
+        ds["reaction"] = (("variant", "support", "axis"), result.reaction,
                           {"units": "N", "long_name": "support reaction force"})
         return ds
-    if result["kind"] == "modal":
-        ds["mode_shape"] = (("variant", "mode", "node", "axis"), result["mode_shape"],
-                            {"units": "1", "long_name": "mode shape, largest position component 1"})
-        ds["rigid_modes"] = (("variant",), result["rigid_modes"],
-                             {"units": "1", "long_name": "number of rigid-body (zero-frequency) modes"})
+    if isinstance(result, ModalResult):
+        ds["mode_shape"] = (("variant", "mode", "node", "axis"), result.mode_shape, attributes("mode_shape"))
+        ds["rigid_modes"] = (("variant",), result.rigid_modes, attributes("rigid_modes"))
         return ds
-    return _dynamic(ds, result)
+    raise TypeError(f"not a seisframe result: {type(result).__name__}")
 
 
-def _dynamic(ds, result):
-    records = result["records"]
-    every = result["every"]
-    dt = result["dt"]
-    n_t = result["n_steps"] // every + 1
-    ds.attrs["dt"] = dt
-    ds.attrs["output_every"] = every
-    ds = ds.assign_coords(
-        damping=("damping", np.asarray(result["damping_values"], dtype=float),
-                 {"long_name": "damping ratio" if result["damping_kind"] == "zeta" else "damping pair index",
-                  "units": "1"}),
-        time=("time", np.arange(n_t) * dt * every, {"units": "s", "long_name": "time"}),
-    )
-    run = ("variant", "damping", "scale", "record") if records else ("variant", "damping")
-    if records:
+def _run_dims(result: DynamicResult):
+    return RUN_DIMS if result.records else RUN_DIMS[:2]
+
+
+def _squeeze(result: DynamicResult, array):
+    """A run-grid array without the scale and record axes when the campaign has no records."""
+    return array if result.records else array[:, :, 0, 0]
+
+
+def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
+    """Everything of a dynamic result but the response histories and the ground motion on the time axis."""
+    ds = _base(result.frame)
+    ds.attrs["dt"] = result.dt
+    ds.attrs["output_every"] = result.every
+    ds.attrs["histories"] = int(result.histories)
+    ds = ds.assign_coords(damping=("damping", np.asarray(result.damping_values, dtype=float), {
+        "long_name": "damping ratio" if result.damping_kind == "zeta" else "damping pair index", "units": "1"}))
+    if result.histories:
+        ds = ds.assign_coords(time=("time", np.arange(result.n_time) * result.dt * result.every,
+                                    {"units": "s", "long_name": "time"}))
+    run = _run_dims(result)
+    if result.records:
         ds = ds.assign_coords(_record_coords(result))
-    squeeze = (slice(None), slice(None)) + ((0, 0) if not records else ())
-    for q, data in result["histories"].items():
-        units, long_name = HISTORY[q]
-        last = ("support", "axis") if q == "reaction" else ("node", "axis")
-        if q == "reaction":
-            ds = ds.assign_coords(support=("support", np.array(result["supports"], dtype=object)))
-        ds[q] = ((*run, "time", *last), data[squeeze], {"units": units, "long_name": long_name})
-        ds[f"peak_{q}"] = ((*run, *last), np.fmax.reduce(np.abs(data[squeeze]), axis=len(run)),
-                           {"units": units, "long_name": f"peak absolute {long_name}"})
-    ds["status"] = (run, result["status"][squeeze].astype(str),
-                    {"long_name": "run status: ok, diverged or failed"})
-    ds["rayleigh_alpha"] = (("variant", "damping"), result["rayleigh_alpha"],
-                            {"units": "1/s", "long_name": "mass-proportional Rayleigh coefficient"})
-    ds["rayleigh_beta"] = (("variant", "damping"), result["rayleigh_beta"],
-                           {"units": "s", "long_name": "bending-stiffness-proportional Rayleigh coefficient"})
-    ds["initial_displacement"] = (("variant", "node", "axis"), result["initial"],
-                                  {"units": "m", "long_name": "initial displacement (static equilibrium or 0)"})
-    if np.isfinite(result["critical_step"]).any():
-        ds["critical_step"] = (("variant",), result["critical_step"],
-                               {"units": "s", "long_name": "critical central-difference step"})
-    if records:
-        ds["scale_factor"] = (("variant", "scale", "record"), result["scale_factor"],
-                              {"units": "1", "long_name": "factor applied to the record"})
-        ground = result["scale_factor"][0][:, :, None] * result["unit_ground"][None, :, ::every]
-        ds["ground_acceleration"] = (("scale", "record", "time"), ground,
-                                     {"units": "m/s^2", "long_name": "scaled ground acceleration (variant 0's factor)"})
-        ds.attrs["record_processing"] = result["processing"]
+    for q in result.quantities:
+        ds[peak_name(q)] = ((*run, QUANTITIES[q].where, "axis"), _squeeze(result, result.peaks[q]),
+                            attributes(peak_name(q)))
+    ds["status"] = (run, _squeeze(result, result.status).astype(str), {"long_name": attributes("status")["long_name"]})
+    ds["run_key"] = (run, _squeeze(result, result.run_key).astype(str), attributes("run_key"))
+    ds["rayleigh_alpha"] = (("variant", "damping"), result.rayleigh_alpha, attributes("rayleigh_alpha"))
+    ds["rayleigh_beta"] = (("variant", "damping"), result.rayleigh_beta, attributes("rayleigh_beta"))
+    ds["initial_displacement"] = (("variant", "node", "axis"), result.initial, attributes("initial_displacement"))
+    if np.isfinite(result.critical_step).any():
+        ds["critical_step"] = (("variant",), result.critical_step, attributes("critical_step"))
+    if result.records:
+        ds["scale_factor"] = (("variant", "scale", "record"), result.scale_factor, attributes("scale_factor"))
+        ds.attrs["record_processing"] = result.processing
         ds = _intensity(ds, result)
     return ds
 
 
-MEASURES = {  # name in the result: (key of intensity_measures, units, long name, power of the scale factor)
-    "pga": ("pga", "m/s^2", "peak ground acceleration of the scaled input", 1),
-    "pgv": ("pgv", "m/s", "peak ground velocity of the scaled input", 1),
-    "pgd": ("pgd", "m", "peak ground displacement of the scaled input", 1),
-    "arias_intensity": ("arias", "m/s", "Arias intensity of the scaled input", 2),
-    "significant_duration": ("d5_95", "s", "significant duration D5-95 of the input", 0),
-    "cav": ("cav", "m/s", "cumulative absolute velocity of the scaled input", 1),
-}
-
-
-def _intensity(ds, result):
+def _intensity(ds, result: DynamicResult):
     """Intensity measures of every input (variant, scale, record) and the records' 5 % spectra."""
-    factor = result["scale_factor"]
-    for name, (key, units, long_name, power) in MEASURES.items():
-        ds[name] = (("variant", "scale", "record"), np.abs(factor) ** power * result["measures"][key][None, None, :],
-                    {"units": units, "long_name": long_name})
-    ds = ds.assign_coords(period=("period", result["periods"], {"units": "s", "long_name": "period"}))
-    ds["spectrum"] = (("record", "period"), result["spectrum"],
-                      {"units": "m/s^2", "long_name": "5 %-damped pseudo-spectral acceleration of the unscaled input"})
+    factor = np.abs(result.scale_factor)
+    for name, m in MEASURES.items():
+        ds[name] = (("variant", "scale", "record"), factor ** m.power * result.measures[m.key][None, None, :],
+                    attributes(name))
+    ds = ds.assign_coords(period=("period", result.periods, {"units": "s", "long_name": "period"}))
+    ds["spectrum"] = (("record", "period"), result.spectrum, attributes("spectrum"))
     return ds
 
 
-def _record_coords(result):
-    records = result["records"]
+def _record_coords(result: DynamicResult):
+    records = result.records
 
     def meta(key):
-        return np.array([str(r.metadata.get(key, "")) for r in records], dtype=object)
+        return _names(getattr(r, key) for r in records)
 
     return {
-        "scale": ("scale", np.asarray(result["scale_values"], dtype=float), {"kind": result["scale_kind"]}),
-        "record": ("record", np.array([r.name for r in records], dtype=object)),
+        "scale": ("scale", np.asarray(result.scale_values, dtype=float), {"kind": result.scale_kind}),
+        "record": ("record", meta("name")),
         "record_file": ("record", meta("source")),
         "record_event": ("record", meta("event")),
         "record_station": ("record", meta("station")),
         "record_component": ("record", meta("component")),
-        "record_dt": ("record", np.array([float(r.metadata.get("dt", r.dt)) for r in records]),
-                      {"units": "s", "long_name": "time step of the file"}),
-        "record_npts": ("record", np.array([int(r.metadata.get("npts", r.npts)) for r in records]),
+        "record_dt": ("record", np.array([r.dt for r in records]), {"units": "s", "long_name": "time step of the file"}),
+        "record_npts": ("record", np.array([r.npts for r in records]),
                         {"units": "1", "long_name": "number of points in the file"}),
         "record_units": ("record", meta("units")),
         "record_format": ("record", meta("format")),
     }
 
 
+def _time_variable(nc, name, dims, chunks):
+    var = nc.createVariable(name, "f8", dims, fill_value=np.nan, chunksizes=chunks)
+    var.setncatts(attributes(name))
+    return var
+
+
+def _stream_histories(tmp, result: DynamicResult, runs):
+    """Add the ground motion and every run's histories to the file xarray wrote."""
+    import netCDF4
+
+    run = _run_dims(result)
+    n_time = result.n_time
+    with netCDF4.Dataset(tmp, "a") as nc:
+        if result.records:
+            ground = _time_variable(nc, "ground_acceleration", ("scale", "record", "time"), (1, 1, n_time))
+            unit = result.unit_ground[:, :: result.every]
+            for i in range(len(result.scale_values)):
+                ground[i] = result.scale_factor[0, i][:, None] * unit
+        variables = {}
+        for q in result.quantities:
+            where = QUANTITIES[q].where
+            variables[q] = _time_variable(nc, q, (*run, "time", where, "axis"),
+                                          (1,) * len(run) + (n_time, result.width(q), 2))
+        for index, histories in runs:
+            at = index if result.records else index[:2]
+            for q, data in histories.items():
+                variables[q][at] = data
+
+
+def write_dynamic(result: DynamicResult, path, runs=()) -> Path:
+    """Write a dynamic result atomically, its histories streamed from `runs`.
+
+    Parameters
+    ----------
+    result : DynamicResult
+    path : path
+        The result file (netCDF4).
+    runs : iterable of (tuple, dict)
+        ``((variant, damping, scale, record), {quantity: ndarray (time, node or support, 2)})`` for each
+        run, read one at a time (ignored when the result keeps no histories).
+    """
+    def write(tmp):
+        dynamic_dataset(result).to_netcdf(tmp, engine="netcdf4")
+        if result.histories:
+            _stream_histories(tmp, result, runs)
+
+    return write_atomically(path, write, "result")
+
+
 def write_dataset(ds: xr.Dataset, path) -> Path:
-    """Write to netCDF4 atomically: a temporary file beside the target, renamed over it when complete."""
+    """Write a dataset to netCDF4 atomically: a temporary file beside the target, renamed over it when complete."""
     return write_atomically(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"), "result")
 
 

@@ -1,0 +1,263 @@
+"""The plan of a dynamic campaign: every run of the grid, what it depends on, and its batches.
+
+Planning reads and checks everything (records, variants, steps) before any file is touched, so a
+refused campaign leaves nothing behind. Each run of the grid (variant × damping × scale × record) gets
+a key, a fingerprint of what its response depends on: the variant's model and analysis settings, the
+damping actually used (α, β), the record (its file's bytes, units, channel, processing, time factor),
+the scale factor applied, the time grid and what is recorded. Two runs with one key have one response
+(it is computed once); a stored run whose key the campaign still has is not run again.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from .. import __version__
+from ..store import DynamicResult, FrameInfo, RecordInfo
+from ..vocabulary import FAILED
+from ._batch import BatchTask
+from ._inputs import (DEFAULT_SPECTRUM_PERIODS, input_measures, processing_note, read_inputs, scale_factors,
+                      time_grid, unit_ground)
+from ._variants import at_nodes, check_explicit, damping_table, frequencies, mesh_layout, output_nodes, prepare_variant
+
+__all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "BATCH_BYTES", "MAX_BATCH"]
+
+MAX_BATCH = 32
+"""Most runs in one batch."""
+BATCH_BYTES = 64 * 2**20
+"""Most bytes of histories one batch holds."""
+
+
+def _digest(*parts) -> str:
+    return hashlib.sha256("\x1f".join(str(p) for p in parts).encode()).hexdigest()[:32]
+
+
+def _file_digest(path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def same_nodes(campaign_file, variants):
+    """The kept nodes, the same for every variant."""
+    from .._errors import SeisframeError
+
+    nodes = [output_nodes(cv, v.model) for cv, v in zip(campaign_file.variants, variants)]
+    if any(n != nodes[0] for n in nodes):
+        raise SeisframeError("output.nodes: \"all\" keeps every mesh node, and the variants mesh differently; "
+                             "name the nodes to keep")
+    return nodes[0]
+
+
+def frame_info(campaign_file, variants, nodes) -> FrameInfo:
+    """What every result holds about the frame."""
+    c = campaign_file.campaign
+    model = variants[0].model
+    return FrameInfo(
+        kind=c.analysis.type, campaign_text=campaign_file.text, analysis=c.analysis,
+        variant_keys=campaign_file.variant_keys, variant_values=campaign_file.variant_values, nodes=nodes,
+        node_position=model.node_position[[model.node_names.index(n) for n in nodes]],
+        frequency=np.array([frequencies(v, c.analysis.modes) for v in variants]),
+        layout=mesh_layout(campaign_file.variants[0], model))
+
+
+@dataclass
+class DynamicPlan:
+    """A dynamic campaign, checked and ready to run.
+
+    Attributes
+    ----------
+    campaign_file : CampaignFile
+    variants : list of Variant
+    nodes : list of str
+    records : list of Record
+        Read and processed (empty: no ground motion).
+    dt : float
+        s.
+    n_steps : int
+    unit : ndarray (record, n_steps + 1)
+        Each record on the analysis grid, unscaled, m/s^2 (one row of zeros without records).
+    factors : ndarray (variant, scale, record)
+    rayleigh : ndarray (variant, damping, 2)
+        (α, β) of each entry of the damping axis.
+    damping_values : list
+    critical_step : ndarray (variant,)
+    keys : ndarray (variant, damping, scale, record) of str
+    """
+
+    campaign_file: object
+    variants: list
+    nodes: list
+    records: list
+    dt: float
+    n_steps: int
+    unit: np.ndarray
+    factors: np.ndarray
+    rayleigh: np.ndarray
+    damping_values: list
+    critical_step: np.ndarray
+    keys: np.ndarray
+
+    @property
+    def campaign(self):
+        return self.campaign_file.campaign
+
+    @property
+    def shape(self):
+        """The run grid's shape."""
+        return self.keys.shape
+
+    @property
+    def quantities(self):
+        return tuple(self.campaign.output.quantities)
+
+    @property
+    def histories(self) -> bool:
+        return bool(self.campaign.output.histories)
+
+    @property
+    def every(self) -> int:
+        return self.campaign.output.every
+
+    @cached_property
+    def positions(self) -> dict:
+        """Each distinct key and the grid positions that share it (first position first)."""
+        out = {}
+        for flat, key in enumerate(self.keys.reshape(-1)):
+            out.setdefault(str(key), []).append(np.unravel_index(flat, self.shape))
+        return out
+
+    def width(self, quantity):
+        return len(self.variants[0].model.support_names) if quantity == "reaction" else len(self.nodes)
+
+    def batch_size(self, workers: int, runs: int) -> int:
+        """Runs a batch: enough batches for every core (four each), at most `MAX_BATCH`, and at most
+        `BATCH_BYTES` of histories."""
+        n_time = self.n_steps // self.every + 1
+        per_run = 8 * n_time * 2 * sum(self.width(q) for q in self.quantities) or 1
+        by_memory = max(1, BATCH_BYTES // per_run)
+        return int(max(1, min(MAX_BATCH, by_memory, math.ceil(runs / (4 * max(workers, 1))))))
+
+    def tasks(self, keys, size):
+        """The batches of the given run keys: runs of one variant × damping, `size` at most a batch.
+
+        Yields
+        ------
+        BatchTask
+        """
+        groups = {}
+        for key in keys:
+            iv, idamp, iscale, irecord = self.positions[key][0]
+            groups.setdefault((int(iv), int(idamp)), []).append((key, int(iscale), int(irecord)))
+        c = self.campaign_file
+        for (iv, idamp), runs in groups.items():
+            variant, cv = self.variants[iv], c.variants[iv]
+            alpha, beta = self.rayleigh[iv, idamp]
+            for start in range(0, len(runs), size):
+                chunk = runs[start: start + size]
+                ground = np.stack([self.factors[iv, s, r] * self.unit[r] for _, s, r in chunk])
+                yield BatchTask(
+                    name=f"v{iv}-d{idamp}-{chunk[0][0][:16]}", keys=tuple(k for k, _, _ in chunk), variant=iv,
+                    damping=idamp, model=variant.model, initial=variant.initial, nodes=self.nodes,
+                    analysis=cv.analysis, every=self.every, quantities=self.quantities, histories=self.histories,
+                    ground=ground, dt=self.dt, alpha=float(alpha), beta=float(beta))
+
+    def result(self, status, peaks) -> DynamicResult:
+        """The typed result of the campaign, with the runs' status and peaks."""
+        c = self.campaign
+        info = frame_info(self.campaign_file, self.variants, self.nodes)
+        out = DynamicResult(
+            frame=info, records=[RecordInfo.of(r) for r in self.records], dt=self.dt, every=self.every,
+            n_steps=self.n_steps, quantities=self.quantities, histories=self.histories,
+            supports=list(self.variants[0].model.support_names), damping_values=list(self.damping_values),
+            damping_kind="zeta" if (c.damping and c.damping.zeta) else "explicit", scale_kind=c.scale.kind,
+            scale_values=list(c.scale.values), scale_factor=self.factors,
+            rayleigh_alpha=self.rayleigh[..., 0], rayleigh_beta=self.rayleigh[..., 1],
+            critical_step=self.critical_step,
+            initial=np.array([at_nodes(v.model, self.nodes, v.initial) for v in self.variants]),
+            processing=processing_note(c.processing, c.scale.time), run_key=self.keys, status=status, peaks=peaks,
+            unit_ground=self.unit if self.records else None)
+        if self.records:
+            periods = np.asarray(c.output.spectrum_periods or DEFAULT_SPECTRUM_PERIODS, dtype=float)
+            out.measures, out.spectrum = input_measures(self.records, periods)
+            out.periods = periods
+        return out
+
+    def empty_outcome(self):
+        """Status ("failed" until a run says otherwise) and NaN peaks of the whole grid."""
+        status = np.full(self.shape, FAILED, dtype=object)
+        peaks = {q: np.full((*self.shape, self.width(q), 2), np.nan) for q in self.quantities}
+        return status, peaks
+
+
+def _variant_digest(cv) -> str:
+    tables = cv.model_dump(mode="json", exclude={"title", "study", "records", "scale", "damping", "processing",
+                                                 "output"})
+    tables["analysis"].pop("force", None)
+    return _digest(json.dumps(tables, sort_keys=True))
+
+
+def _record_digests(campaign_file) -> list:
+    c = campaign_file.campaign
+    common = json.dumps({"processing": c.processing.model_dump(mode="json"), "time": c.scale.time}, sort_keys=True)
+    return [_digest(_file_digest(campaign_file.resolve(spec.file)), json.dumps(spec.model_dump(exclude={"name"}),
+                                                                               sort_keys=True), common)
+            for spec in c.records]
+
+
+def _run_keys(campaign_file, plan_parts) -> np.ndarray:
+    """The key of every run of the grid (see the module's docstring)."""
+    c = campaign_file.campaign
+    dt, n_steps, factors, rayleigh, nodes = plan_parts
+    output = json.dumps({"nodes": nodes, "quantities": list(c.output.quantities), "every": c.output.every,
+                         "histories": c.output.histories})
+    base = _digest(__version__, repr(dt), n_steps, output)
+    variants = [_variant_digest(cv) for cv in campaign_file.variants]
+    records = _record_digests(campaign_file) or ["no ground motion"]
+    n_var, n_damp = rayleigh.shape[:2]
+    n_scale, n_record = factors.shape[1:]
+    keys = np.empty((n_var, n_damp, n_scale, n_record), dtype=object)
+    for iv in range(n_var):
+        for idamp in range(n_damp):
+            damping = repr(tuple(float(x) for x in rayleigh[iv, idamp]))
+            for iscale in range(n_scale):
+                for irecord in range(n_record):
+                    keys[iv, idamp, iscale, irecord] = _digest(base, variants[iv], damping, records[irecord],
+                                                               repr(float(factors[iv, iscale, irecord])))
+    return keys
+
+
+def plan_dynamic(campaign_file, force=False) -> DynamicPlan:
+    """Read the records, prepare every variant, check the steps; the plan of every run.
+
+    Raises
+    ------
+    SeisframeError
+        For any mistake of the campaign or its records, before anything is written.
+    """
+    c = campaign_file.campaign
+    records = read_inputs(campaign_file)
+    dt, n_steps = time_grid(c.analysis, records)
+    unit = unit_ground(records, dt, n_steps, c.processing.resample) if records else np.zeros((1, n_steps + 1))
+    variants = [prepare_variant(cv) for cv in campaign_file.variants]
+    nodes = same_nodes(campaign_file, variants)
+    tables = [damping_table(cv, v) for cv, v in zip(campaign_file.variants, variants)]
+    n_scale = len(c.scale.values) if records else 1
+    factors = np.ones((len(variants), n_scale, max(len(records), 1)))
+    limits = np.full(len(variants), np.nan)
+    for iv, (cv, v) in enumerate(zip(campaign_file.variants, variants)):
+        if records:
+            factors[iv] = scale_factors(cv.scale, records, v.first_period)
+        limits[iv] = check_explicit(cv, v, iv, dt, force)
+    rayleigh = np.array([pairs for pairs, _ in tables], dtype=float).reshape(len(variants), -1, 2)
+    keys = _run_keys(campaign_file, (dt, n_steps, factors, rayleigh, nodes))
+    return DynamicPlan(campaign_file=campaign_file, variants=variants, nodes=nodes, records=records, dt=dt,
+                       n_steps=n_steps, unit=unit, factors=factors, rayleigh=rayleigh, damping_values=tables[0][1],
+                       critical_step=limits, keys=keys)

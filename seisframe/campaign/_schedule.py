@@ -1,0 +1,92 @@
+"""Spreading batches over the local cores (threads: the kernels release the GIL) or a Dask cluster.
+
+Either way the caller's thread alone receives the results, in the order they finish, and writes them:
+HDF5 and netCDF-C are not thread-safe, so there is one writer. At most two batches a worker are in
+flight, so memory is bounded by the batch, not by the campaign.
+"""
+from __future__ import annotations
+
+import itertools
+import os
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+from .._errors import SeisframeError
+from ._batch import run_batch
+
+__all__ = ["execute", "local_workers", "dask_client"]
+
+
+def local_workers(workers=None) -> int:
+    """Threads to use: `workers`, or every core of the machine."""
+    return max(1, int(workers or os.cpu_count() or 1))
+
+
+def execute(tasks, on_result, *, workers=None, scheduler=None):
+    """Run every batch of `tasks`, handing each `BatchResult` to `on_result` as it comes.
+
+    Parameters
+    ----------
+    tasks : iterable of BatchTask
+        Consumed lazily.
+    on_result : callable
+        Called in the caller's thread with each result.
+    workers : int, optional
+        Local threads (default: the machine's cores).
+    scheduler : distributed.Client, optional
+        Send the batches to this Dask cluster instead.
+    """
+    if scheduler is not None:
+        return _execute_dask(tasks, on_result, scheduler)
+    return _execute_local(tasks, on_result, local_workers(workers))
+
+
+def _execute_local(tasks, on_result, workers):
+    tasks = iter(tasks)  # a pool even for one worker: the caller's thread stays free to take Ctrl-C
+    pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="seisframe")
+    pending = set()
+    try:
+        for task in itertools.islice(tasks, 2 * workers):
+            pending.add(pool.submit(run_batch, task))
+        while pending:
+            done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+            for future in done:
+                on_result(future.result())
+                for task in itertools.islice(tasks, 1):
+                    pending.add(pool.submit(run_batch, task))
+    finally:  # on an interrupt: drop what has not started, do not wait for what has
+        pool.shutdown(wait=not pending, cancel_futures=True)
+
+
+def _execute_dask(tasks, on_result, client):
+    from distributed import as_completed
+
+    n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+    tasks = iter(tasks)
+    futures = [client.submit(run_batch, task, pure=False) for task in itertools.islice(tasks, 2 * n_workers)]
+    flow = as_completed(futures)
+    try:
+        for future in flow:
+            on_result(future.result())
+            future.release()
+            for task in itertools.islice(tasks, 1):
+                flow.add(client.submit(run_batch, task, pure=False))
+    except BaseException:
+        client.cancel(list(flow.futures) if hasattr(flow, "futures") else futures)
+        raise
+
+
+def dask_client(scheduler=None, workers=None):
+    """A Dask client: of the cluster at `scheduler` (an address), or of a local cluster of `workers`
+    processes on loopback. The caller closes it (and its cluster)."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise SeisframeError("--scheduler/--workers need Dask: pip install 'seisframe[dask]'") from None
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as error:
+            raise SeisframeError(f"--scheduler: cannot reach a Dask scheduler at {scheduler} ({error})") from None
+    cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None)
+    return Client(cluster)

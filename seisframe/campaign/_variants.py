@@ -1,0 +1,146 @@
+"""One frame variant ready to run: its model, initial state, modes, damping and kept nodes."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._errors import SeisframeError
+from ..model import build_model
+from ..solvers import (critical_step, equilibrium, natural_modes, rayleigh_coefficients, static_support_forces,
+                       tangent_stiffness)
+from ..store import MeshLayout
+
+__all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "mode_shapes", "frequencies",
+           "check_explicit", "at_nodes", "static_reaction", "mesh_layout"]
+
+
+@dataclass
+class Variant:
+    """One frame variant ready to run: its model, initial state and modes about it.
+
+    Attributes
+    ----------
+    model : Model
+    initial : ndarray (n,)
+        Initial displacement, m (equilibrium under gravity and loads, or zero).
+    omega : ndarray (n,)
+        All circular frequencies about the initial state, rad/s, ascending (rigid-body modes 0).
+    shapes : ndarray (n, n)
+        Mass-normalised mode shapes.
+    rigid : int
+        Number of rigid-body modes.
+    """
+
+    model: object
+    initial: np.ndarray
+    omega: np.ndarray
+    shapes: np.ndarray
+    rigid: int
+
+    @property
+    def flexible_omega(self):
+        """Circular frequencies of the flexible modes, rad/s."""
+        return self.omega[self.rigid:]
+
+    @property
+    def first_period(self):
+        """Period of the first flexible mode, s (inf for none)."""
+        w = self.flexible_omega
+        return 2 * np.pi / w[0] if len(w) else np.inf
+
+
+def prepare_variant(campaign, initial=None) -> Variant:
+    """Build the model of one variant, its initial state and its modes.
+
+    Parameters
+    ----------
+    campaign : Campaign
+        One validated variant.
+    initial : {"static", "undeformed"}, optional
+        Default: the campaign's analysis.initial.
+    """
+    a = campaign.analysis
+    model = build_model(campaign.frame, campaign.sections)
+    initial = initial or a.initial
+    if initial == "static":
+        u0 = equilibrium(model, a.formulation, a.load_steps, min(a.tolerance, 1e-10), a.max_iterations)
+    else:
+        u0 = np.zeros(model.n_coordinates)
+    omega, shapes, rigid = natural_modes(model.mass_matrix, tangent_stiffness(model, a.formulation, u0))
+    return Variant(model, u0, omega, shapes, rigid)
+
+
+def output_nodes(campaign, model):
+    """The mesh nodes the result keeps: the file's list, every mesh node ("all"), or the named ones."""
+    nodes = campaign.output.nodes
+    if nodes == "all":
+        return list(model.node_names)
+    return list(nodes) if nodes is not None else model.node_names[: model.n_frame_nodes]
+
+
+def damping_table(campaign, variant):
+    """Rayleigh (α, β) of each entry of the damping axis, and the axis' coordinate values."""
+    d = campaign.damping
+    if d is None:
+        return [(0.0, 0.0)], [0.0]
+    if d.zeta is None:
+        return list(zip(d.alpha, d.beta)), list(range(len(d.alpha)))
+    pairs = [rayleigh_coefficients(variant.flexible_omega, z, d.modes) for z in d.zeta]
+    return pairs, list(d.zeta)
+
+
+def mode_shapes(variant, model, nodes, n_modes):
+    """Position components of the first modes at the output nodes, max |component| = 1: (mode, node, 2)."""
+    rows = model.node_index[[model.node_names.index(n) for n in nodes]]
+    shapes = np.zeros((n_modes, len(nodes), 2))
+    for m in range(min(n_modes, variant.shapes.shape[1])):
+        phi = variant.shapes[:, m]
+        values = np.where(rows >= 0, phi[np.maximum(rows, 0)], 0.0)
+        # normalise on every position coordinate, not only the kept ones
+        positions = phi[model.node_index[model.node_index >= 0]]
+        peak = positions[np.argmax(np.abs(positions))] if positions.size else 1.0
+        shapes[m] = values / (peak if peak != 0 else 1.0)
+    return shapes
+
+
+def frequencies(variant, n_modes):
+    out = np.full(n_modes, np.nan)
+    k = min(n_modes, len(variant.omega))
+    out[:k] = variant.omega[:k] / (2 * np.pi)
+    return out
+
+
+def check_explicit(campaign, variant, index, dt, force):
+    if campaign.analysis.integrator != "central-difference":
+        return np.nan
+    a = campaign.analysis
+    limit = critical_step(variant.model, a.formulation, variant.initial)
+    if dt > limit and not (a.force or force):
+        raise SeisframeError(
+            f"analysis.dt: {dt:g} s is above the critical central-difference step {limit:.3g} s of variant "
+            f"{index}; use a step below it, an implicit integrator, or set analysis.force = true (--force)")
+    return limit
+
+
+def at_nodes(model, nodes, u):
+    rows = model.node_index[[model.node_names.index(n) for n in nodes]]
+    return np.where(rows >= 0, u[np.maximum(rows, 0)], 0.0)
+
+
+def static_reaction(variant, formulation):
+    """Support forces (support, axis) of the static state, N, zero where an axis is free."""
+    model = variant.model
+    rows = static_support_forces(model, formulation, variant.initial)
+    index = model.reaction_index
+    return np.where(index >= 0, rows[np.maximum(index, 0)], 0.0)
+
+
+def mesh_layout(campaign, model) -> MeshLayout:
+    """The mesh of a variant: nodes, elements and the member of each, supports, hinges."""
+    frame = campaign.frame
+    members = [(m.start, m.end, m.elements) for m in frame.members]
+    element_member = np.repeat(np.arange(len(members)), [n for *_, n in members])
+    return MeshLayout(node_names=list(model.node_names), node_position=np.asarray(model.node_position),
+                      element_nodes=np.asarray(model.element_nodes), element_member=element_member,
+                      members=members, supports=dict(frame.supports), hinges=list(frame.hinges))

@@ -1,0 +1,208 @@
+"""What the campaign hands the store: one typed result per analysis kind.
+
+Arrays are plain NumPy, in SI units; the dataset's names, units and long names come from
+`seisframe.vocabulary`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["MeshLayout", "FrameInfo", "StaticResult", "ModalResult", "RecordInfo", "DynamicResult"]
+
+
+@dataclass(frozen=True)
+class MeshLayout:
+    """The mesh of a frame (variant 0), enough to redraw it from any nodes a result keeps.
+
+    Attributes
+    ----------
+    node_names : list of str
+        Every mesh node: the named ones first, then interior nodes ``A-B:k``.
+    node_position : ndarray (n_mesh_nodes, 2)
+        Reference positions, m.
+    element_nodes : ndarray (n_elements, 2) of int
+        Mesh nodes (index into `node_names`) at the ends A and B of each element.
+    element_member : ndarray (n_elements,) of int
+        The member each element belongs to.
+    members : list of tuple (str, str, int)
+        ``(from, to, elements)`` of each member, in file order.
+    supports : dict of str to str
+        Supported node and its kind (fixed | pinned | roller).
+    hinges : list of str
+        Nodes whose members meet through a revolute joint.
+    """
+
+    node_names: list
+    node_position: np.ndarray
+    element_nodes: np.ndarray
+    element_member: np.ndarray
+    members: list
+    supports: dict
+    hinges: list
+
+
+@dataclass(frozen=True)
+class FrameInfo:
+    """What every result holds: the campaign, the variants, the kept nodes, the frequencies.
+
+    Attributes
+    ----------
+    kind : {"dynamic", "static", "modal"}
+    campaign_text : str
+        The campaign file's text.
+    analysis : AnalysisSpec
+        Variant 0's analysis table.
+    variant_keys : list of str
+        The dotted paths [variants] varies.
+    variant_values : list of tuple
+        Their values, one tuple per variant.
+    nodes : list of str
+        The mesh nodes the result keeps.
+    node_position : ndarray (node, 2)
+        Their reference positions (variant 0), m.
+    frequency : ndarray (variant, mode)
+        Natural frequencies about the initial state, Hz (NaN past the last mode).
+    layout : MeshLayout
+    """
+
+    kind: str
+    campaign_text: str
+    analysis: object
+    variant_keys: list
+    variant_values: list
+    nodes: list
+    node_position: np.ndarray
+    frequency: np.ndarray
+    layout: MeshLayout
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    """A static analysis: displacement (variant, node, 2), m; reactions (variant, support, 2), N."""
+
+    frame: FrameInfo
+    displacement: np.ndarray
+    reaction: np.ndarray
+    supports: list
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """A modal analysis: mode shapes (variant, mode, node, 2) and rigid-body mode counts (variant,)."""
+
+    frame: FrameInfo
+    mode_shape: np.ndarray
+    rigid_modes: np.ndarray
+
+
+@dataclass(frozen=True)
+class RecordInfo:
+    """A record's provenance, for the coordinates along ``record``."""
+
+    name: str
+    source: str = ""
+    event: str = ""
+    station: str = ""
+    component: str = ""
+    dt: float = float("nan")
+    npts: int = 0
+    units: str = ""
+    format: str = ""
+
+    @classmethod
+    def of(cls, record):
+        """From a `seisframe.records.Record`."""
+        meta = record.metadata
+        return cls(name=record.name, source=str(meta.get("source", "")), event=str(meta.get("event", "")),
+                   station=str(meta.get("station", "")), component=str(meta.get("component", "")),
+                   dt=float(meta.get("dt", record.dt)), npts=int(meta.get("npts", record.npts)),
+                   units=str(meta.get("units", "")), format=str(meta.get("format", "")))
+
+
+@dataclass
+class DynamicResult:
+    """A dynamic campaign: everything but the response histories, which are streamed to the file.
+
+    The run arrays have the run grid's shape (variant, damping, scale, record); a campaign without
+    records has scale and record of length one (dropped in the dataset).
+
+    Attributes
+    ----------
+    frame : FrameInfo
+    records : list of RecordInfo
+        Empty for a campaign without ground motion.
+    dt : float
+        Analysis step, s.
+    every : int
+        Steps between stored samples.
+    n_steps : int
+    quantities : tuple of str
+        The response quantities recorded.
+    histories : bool
+        Whether the histories are kept (``[output] histories``).
+    supports : list of str
+    damping_values : list of float
+        The damping coordinate (ζ, or the pair index).
+    damping_kind : {"zeta", "explicit"}
+    scale_kind : {"factor", "pga", "sa"}
+    scale_values : list of float
+    scale_factor : ndarray (variant, scale, record)
+    rayleigh_alpha, rayleigh_beta : ndarray (variant, damping)
+        1/s and s.
+    critical_step : ndarray (variant,)
+        s, NaN unless central difference.
+    initial : ndarray (variant, node, 2)
+        Initial displacement, m.
+    processing : str
+        What was done to the records.
+    run_key : ndarray of str, the run grid's shape
+        What each run depends on.
+    status : ndarray of str, the run grid's shape
+    peaks : dict of str to ndarray (run grid, node or support, 2)
+        Peak absolute value of each quantity; NaN where the run is not ok.
+    unit_ground : ndarray (record, n_steps + 1)
+        Each record on the analysis grid, unscaled, m/s^2.
+    measures : dict of str to ndarray (record,)
+        Intensity measures of the unscaled inputs (keys of `intensity_measures`).
+    spectrum : ndarray (record, period)
+        5 %-damped pseudo-spectral acceleration of the unscaled inputs, m/s^2.
+    periods : ndarray (period,)
+        s.
+    """
+
+    frame: FrameInfo
+    records: list
+    dt: float
+    every: int
+    n_steps: int
+    quantities: tuple
+    histories: bool
+    supports: list
+    damping_values: list
+    damping_kind: str
+    scale_kind: str
+    scale_values: list
+    scale_factor: np.ndarray
+    rayleigh_alpha: np.ndarray
+    rayleigh_beta: np.ndarray
+    critical_step: np.ndarray
+    initial: np.ndarray
+    processing: str
+    run_key: np.ndarray
+    status: np.ndarray
+    peaks: dict = field(default_factory=dict)
+    unit_ground: np.ndarray | None = None
+    measures: dict = field(default_factory=dict)
+    spectrum: np.ndarray | None = None
+    periods: np.ndarray | None = None
+
+    @property
+    def n_time(self) -> int:
+        """Stored samples of a history."""
+        return self.n_steps // self.every + 1
+
+    def width(self, quantity) -> int:
+        """Nodes or supports a quantity is given at."""
+        return len(self.supports) if quantity == "reaction" else len(self.frame.nodes)

@@ -1,0 +1,110 @@
+"""The vocabulary of a result, declared once: dimensions, quantities, units, long names, statuses.
+
+The campaign, the store, ``summary`` and the plots import these names; a result variable is named,
+dimensioned and labelled here and nowhere else.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = [
+    "RUN_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES",
+    "peak_name", "Measure", "MEASURES", "VARIABLES", "attributes",
+]
+
+RUN_DIMS = ("variant", "damping", "scale", "record")
+"""The axes of the run grid, in order; a campaign without records has only the first two."""
+
+STATUSES = ("ok", "diverged", "failed")
+"""A run's status; the kernels return its index."""
+OK, DIVERGED, FAILED = STATUSES
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A response history a run records.
+
+    Attributes
+    ----------
+    name : str
+        The variable of the result (``peak_<name>`` is its peak).
+    units : str
+        SI units.
+    long_name : str
+        What it is.
+    where : str
+        The dimension it is given along: ``node`` or ``support``.
+    """
+
+    name: str
+    units: str
+    long_name: str
+    where: str = "node"
+
+
+QUANTITIES = {q.name: q for q in (
+    Quantity("displacement", "m", "displacement relative to the ground"),
+    Quantity("velocity", "m/s", "velocity relative to the ground"),
+    Quantity("acceleration", "m/s^2", "absolute acceleration"),
+    Quantity("reaction", "N", "support reaction force", "support"),
+)}
+"""Every quantity a campaign may ask for in ``[output] quantities``."""
+
+HISTORY_QUANTITIES = tuple(QUANTITIES)
+
+
+def peak_name(quantity: str) -> str:
+    """The result variable of a quantity's peak: ``peak_displacement``."""
+    return f"peak_{quantity}"
+
+
+@dataclass(frozen=True)
+class Measure:
+    """An intensity measure of a scaled input: the key `intensity_measures` gives it under, its units,
+    long name, and the power of the scale factor it grows with (Arias: 2, duration: 0)."""
+
+    key: str
+    units: str
+    long_name: str
+    power: int
+
+
+MEASURES = {
+    "pga": Measure("pga", "m/s^2", "peak ground acceleration of the scaled input", 1),
+    "pgv": Measure("pgv", "m/s", "peak ground velocity of the scaled input", 1),
+    "pgd": Measure("pgd", "m", "peak ground displacement of the scaled input", 1),
+    "arias_intensity": Measure("arias", "m/s", "Arias intensity of the scaled input", 2),
+    "significant_duration": Measure("d5_95", "s", "significant duration D5-95 of the input", 0),
+    "cav": Measure("cav", "m/s", "cumulative absolute velocity of the scaled input", 1),
+}
+
+VARIABLES = {  # name: (units, long name) of every other variable of a result
+    "frequency": ("Hz", "natural frequency about the initial state (0: rigid-body mode)"),
+    "mode_shape": ("1", "mode shape, largest position component 1"),
+    "rigid_modes": ("1", "number of rigid-body (zero-frequency) modes"),
+    "static_displacement": ("m", "static displacement under gravity and loads"),
+    "rayleigh_alpha": ("1/s", "mass-proportional Rayleigh coefficient"),
+    "rayleigh_beta": ("s", "bending-stiffness-proportional Rayleigh coefficient"),
+    "initial_displacement": ("m", "initial displacement (static equilibrium or 0)"),
+    "critical_step": ("s", "critical central-difference step"),
+    "scale_factor": ("1", "factor applied to the record"),
+    "ground_acceleration": ("m/s^2", "scaled ground acceleration (variant 0's factor)"),
+    "spectrum": ("m/s^2", "5 %-damped pseudo-spectral acceleration of the unscaled input"),
+    "status": ("1", "run status: ok, diverged or failed"),
+    "run_key": ("1", "fingerprint of what the run depends on (model, damping, record, scale, analysis)"),
+}
+
+
+def attributes(name: str) -> dict:
+    """``{"units": ..., "long_name": ...}`` of a result variable named here."""
+    if name in QUANTITIES:
+        q = QUANTITIES[name]
+        return {"units": q.units, "long_name": q.long_name}
+    if name.startswith("peak_") and name[5:] in QUANTITIES:
+        q = QUANTITIES[name[5:]]
+        return {"units": q.units, "long_name": f"peak absolute {q.long_name}"}
+    if name in MEASURES:
+        m = MEASURES[name]
+        return {"units": m.units, "long_name": m.long_name}
+    units, long_name = VARIABLES[name]
+    return {"units": units, "long_name": long_name}
