@@ -1,0 +1,240 @@
+"""The campaign engine at scale: batches, resume by run key, SIGKILL, the lock, peaks only, Dask."""
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from seisframe import SeisframeError
+from seisframe._errors import CampaignInterrupted
+from seisframe.campaign import Progress, run_campaign
+from seisframe.config import load_campaign
+from seisframe.store import RunStore, checkpoint_folder
+
+from campaigns import PORTAL_FRAME, run_cli
+
+ROOT = Path(__file__).resolve().parents[1]
+CHECK = ROOT.parent / "shared" / "checks" / "check_result.py"
+CLASSIC = ROOT / "data" / "records" / "peer-classic"
+RECORDS = {"elcentro": "RSN6_IMPVALL.I_I-ELC180-hor1.AT2", "corralitos": "RSN753_LOMAP_CLS000-hor1.AT2",
+           "sylmar": "RSN1690_NORTH151_SYL090-hor1.AT2"}
+
+
+def portal(tmp_path, *, records=("elcentro", "corralitos"), scale="factor = [0.5, 1.0]", zeta="[0.02, 0.05]",
+           analysis='formulation = "linear"', output="", name="portal.toml", duration=2.0):
+    blocks = "".join(f'[[records]]\nname = "{r}"\nfile = "{(CLASSIC / RECORDS[r]).as_posix()}"\n' for r in records)
+    text = PORTAL_FRAME + f"""
+[damping]
+zeta = {zeta}
+{blocks}
+[scale]
+{scale}
+[analysis]
+dt = 0.01
+duration = {duration}
+{analysis}
+[output]
+path = "out.nc"
+nodes = ["B", "C"]
+quantities = ["displacement", "acceleration", "reaction"]
+{output}
+"""
+    path = tmp_path / name
+    path.write_text(text)
+    return load_campaign(path)
+
+
+def check_result(path):
+    done = subprocess.run([sys.executable, str(CHECK), str(path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def same(a, b, names=None):
+    """Every variable of a equals b's, value for value (NaN where NaN)."""
+    names = names or [v for v in b.data_vars]
+    for name in names:
+        x, y = a[name].values, b[name].values
+        if x.dtype.kind == "f":
+            np.testing.assert_array_equal(x, y, err_msg=name)
+        else:
+            assert (x.astype(str) == y.astype(str)).all(), name
+
+
+class Count(Progress):
+    def __init__(self):
+        self.runs = 0
+
+    def advance(self, runs, status):
+        self.runs += runs
+
+
+def test_batches_of_every_size_give_the_same_result(tmp_path):
+    cf = portal(tmp_path)
+    one = run_campaign(cf, tmp_path / "one.nc", batch_size=1, workers=1)
+    many = run_campaign(cf, tmp_path / "many.nc", batch_size=3, workers=2)
+    assert one.computed == many.computed == 16 and one.statuses == {"ok": 16}
+    check_result(many.path)
+    with xr.open_dataset(one.path) as a, xr.open_dataset(many.path) as b:
+        same(a, b, ["displacement", "acceleration", "reaction", "peak_displacement", "status", "run_key"])
+        # every run of the grid has its own key, and the histories are those of its own input
+        assert len(set(b.run_key.values.ravel())) == 16
+        dynamic = b.displacement - b.initial_displacement  # linear: the response about the static state scales
+        peak = float(np.abs(dynamic).max())
+        assert float(np.abs(dynamic.sel(scale=1.0) - 2 * dynamic.sel(scale=0.5)).max()) < 1e-12 * peak
+
+
+def test_peaks_only_equal_the_peaks_of_the_histories(tmp_path):
+    full = run_campaign(portal(tmp_path), tmp_path / "full.nc")
+    cf = portal(tmp_path, output="histories = false", name="peaks.toml")
+    peaks = run_campaign(cf, tmp_path / "peaks.nc")
+    check_result(peaks.path)
+    with xr.open_dataset(full.path) as a, xr.open_dataset(peaks.path) as b:
+        assert "time" not in b.dims and "displacement" not in b and "ground_acceleration" not in b
+        same(b, a, ["peak_displacement", "peak_acceleration", "peak_reaction", "status", "pga", "frequency"])
+        assert b.attrs["histories"] == 0 and a.attrs["histories"] == 1
+
+
+def test_a_run_that_diverges_in_a_batch_leaves_its_neighbours_intact(tmp_path):
+    cf = portal(tmp_path, scale="factor = [1.0, 1e12]", records=("elcentro",))
+    report = run_campaign(cf, tmp_path / "out.nc", batch_size=4)
+    assert report.statuses == {"diverged": 4, "ok": 4}
+    alone = run_campaign(portal(tmp_path, scale="factor = [1.0]", records=("elcentro",), name="alone.toml"),
+                         tmp_path / "alone.nc")
+    with xr.open_dataset(report.path) as ds, xr.open_dataset(alone.path) as ok:
+        assert (ds.status.sel(scale=1e12) == "diverged").all() and (ds.status.sel(scale=1.0) == "ok").all()
+        assert np.isnan(ds.peak_displacement.sel(scale=1e12)).all()  # FORMATS.md: NaN peaks of runs not ok
+        assert np.isnan(ds.displacement.sel(scale=1e12).isel(time=-1)).all()
+        same(ds.sel(scale=[1.0]), ok, ["displacement", "peak_displacement", "reaction"])
+
+
+def test_an_extended_campaign_runs_only_its_new_runs(tmp_path):
+    first = run_campaign(portal(tmp_path), tmp_path / "out.nc")
+    assert first.computed == 16
+    # a record and a scale added: of 2 x 2 x 3 x 3 = 36 runs, the 16 of before are kept
+    bigger = portal(tmp_path, records=("elcentro", "corralitos", "sylmar"), scale="factor = [0.5, 1.0, 2.0]",
+                    duration=2.0)
+    report = run_campaign(bigger, tmp_path / "out.nc")
+    assert (report.kept, report.computed, report.discarded) == (16, 20, 0)
+    fresh = run_campaign(bigger, tmp_path / "fresh.nc")
+    assert fresh.kept == 0
+    with xr.open_dataset(report.path) as a, xr.open_dataset(fresh.path) as b:
+        same(a, b, ["displacement", "acceleration", "reaction", "peak_reaction", "status", "run_key"])
+    # one damping ratio changed: only its runs are redone, the others' are kept
+    changed = run_campaign(portal(tmp_path, zeta="[0.02, 0.07]", name="z.toml"), tmp_path / "out.nc")
+    assert (changed.kept, changed.computed, changed.discarded) == (8, 8, 28)
+
+
+def test_ctrl_c_keeps_the_finished_batches_and_the_rerun_equals_an_uninterrupted_one(tmp_path):
+    cf = portal(tmp_path)
+    whole = run_campaign(cf, tmp_path / "whole.nc")
+
+    class StopAfterTwo(Count):
+        def advance(self, runs, status):
+            super().advance(runs, status)
+            if self.runs >= 2:
+                raise KeyboardInterrupt
+
+    target = tmp_path / "out.nc"
+    with pytest.raises(CampaignInterrupted) as stop:
+        run_campaign(cf, target, batch_size=1, workers=1, progress=StopAfterTwo())
+    assert stop.value.done == 2 and not target.exists()
+    assert len(list(checkpoint_folder(target).glob("*.npz"))) == 2
+    count = Count()
+    report = run_campaign(cf, target, progress=count)
+    assert (report.kept, report.computed, count.runs) == (2, 14, 14)
+    assert not checkpoint_folder(target).exists()
+    with xr.open_dataset(whole.path) as a, xr.open_dataset(target) as b:
+        same(a, b, ["displacement", "acceleration", "reaction", "peak_displacement", "status"])
+
+
+def test_sigkill_at_any_moment_then_resume_equals_an_uninterrupted_run(tmp_path):
+    cf = portal(tmp_path, analysis='formulation = "ancf"', duration=20.0)
+    whole = run_campaign(cf, tmp_path / "whole.nc")
+    target = tmp_path / "out.nc"
+    folder = checkpoint_folder(target)
+    job = subprocess.Popen([sys.executable, "-m", "seisframe", "run", str(cf.path), "-o", str(target),
+                            "--threads", "1", "--batch-size", "1", "-q"], stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list(folder.glob("*.npz"))) < 3 and job.poll() is None:
+        time.sleep(0.005)
+    job.send_signal(signal.SIGKILL)
+    job.wait()
+    kept = len([p for p in folder.glob("*.npz") if not p.name.endswith(".tmp.npz")])
+    assert 3 <= kept < 16 and not target.exists()
+    result = run_cli("run", cf.path, "-o", target)
+    assert result.exit_code == 0, result.output
+    assert f"{16 - kept} run now, {kept} kept" in result.stdout
+    with xr.open_dataset(whole.path) as a, xr.open_dataset(target) as b:
+        same(a, b, ["displacement", "acceleration", "reaction", "peak_displacement", "status"])
+
+
+def test_a_second_writer_is_refused_and_names_the_first(tmp_path):
+    cf = portal(tmp_path)
+    target = tmp_path / "out.nc"
+    with RunStore(target):
+        result = run_cli("run", cf.path, "-o", target)
+        assert result.exit_code == 1
+        assert f"another seisframe run is writing it (pid {os.getpid()}" in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1
+    assert run_cli("run", cf.path, "-o", target).exit_code == 0
+
+
+def test_a_refused_campaign_leaves_nothing_behind(tmp_path):
+    cf = portal(tmp_path)
+    bad = cf.path.read_text().replace(RECORDS["corralitos"], "absent.AT2")
+    cf.path.write_text(bad)
+    result = run_cli("run", cf.path)
+    assert result.exit_code == 1 and "absent.AT2" in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["portal.toml"]
+
+
+def test_the_result_says_what_made_it_and_how_the_frame_is_meshed(tmp_path):
+    report = run_campaign(portal(tmp_path, output="histories = false"), tmp_path / "out.nc")
+    with xr.open_dataset(report.path) as ds:
+        for name in ("seisframe_version", "numba_version", "numpy_version", "xarray_version", "netcdf4_version",
+                     "python_version", "platform", "fastmath"):
+            assert name in ds.attrs
+        assert list(ds.member.values) == ["A-B", "B-C", "C-D"]
+        assert list(ds.member_elements.values) == [2, 2, 2]
+        assert dict(zip(ds.support.values, ds.support_kind.values)) == {"A": "fixed", "D": "pinned"}
+        # each element joins two mesh nodes one element length apart along its member
+        ends = ds.mesh_node_position.values[ds.element_node.values]  # (element, end, axis)
+        lengths = np.hypot(*(ends[:, 1] - ends[:, 0]).T)
+        np.testing.assert_allclose(lengths, [1.5, 1.5, 2.0, 2.0, 1.5, 1.5])
+        start = ds.mesh_node.values[ds.element_node.values[:, 0]]
+        assert list(start[[0, 2, 4]]) == ["A", "B", "C"]
+
+
+def test_dask_cluster_equals_local(tmp_path):
+    import distributed  # the test extra installs it
+
+    cf = portal(tmp_path)
+    local = run_campaign(cf, tmp_path / "local.nc")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        remote = run_campaign(cf, tmp_path / "dask.nc", scheduler=client, batch_size=3)
+    assert remote.computed == 16
+    with xr.open_dataset(local.path) as a, xr.open_dataset(remote.path) as b:
+        same(a, b, ["displacement", "acceleration", "reaction", "peak_displacement", "status", "run_key"])
+
+
+def test_run_on_a_local_dask_cluster_from_the_command_line(tmp_path):
+    cf = portal(tmp_path, records=("elcentro",), zeta="[0.05]")
+    result = run_cli("run", cf.path, "--workers", "2")
+    assert result.exit_code == 0, result.output
+    check_result(tmp_path / "out.nc")
+    bad = run_cli("run", cf.path, "-o", tmp_path / "x.nc", "--scheduler", "tcp://127.0.0.1:9")
+    assert bad.exit_code == 1 and "--scheduler" in bad.stderr
+    assert not (tmp_path / "x.nc").exists() and not (tmp_path / "x.nc.partial").exists()
+
+
+def test_errors_before_running_are_one_line(tmp_path):
+    cf = portal(tmp_path, analysis='integrator = "central-difference"\nformulation = "linear"')
+    with pytest.raises(SeisframeError, match="critical central-difference step"):
+        run_campaign(cf)
+    assert not (tmp_path / "out.nc.partial").exists()
