@@ -165,34 +165,16 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
 
 @app.command()
 def summary(result: Path = typer.Argument(..., help="A result file written by seisframe run.")):
-    """Print what a result holds: axes, run statuses and the median peak response over the records."""
-    from .store import open_result
+    """Print what a result holds: axes, run statuses and the median peak response over the ok runs of the records."""
+    from .store import open_result, summarize
 
     try:
         ds = open_result(result)
     except SeisframeError as error:
         _fail(error)
     with ds:
-        typer.echo(f"{result}: seisframe {ds.attrs['seisframe_version']}, {ds.attrs.get('analysis_type', '?')}, "
-                   f"{ds.attrs.get('formulation', '')} / {ds.attrs.get('integrator', '')}")
-        typer.echo("axes: " + ", ".join(f"{k} {v}" for k, v in ds.sizes.items()))
-        if "status" in ds:
-            values, counts = np.unique(ds.status.values.astype(str), return_counts=True)
-            typer.echo("runs: " + ", ".join(f"{c} {v}" for v, c in zip(values, counts)))
-        if "frequency" in ds:
-            typer.echo("first frequencies (Hz), variant 0: "
-                       + " ".join(f"{f:.4g}" for f in ds.frequency.values[0]))
-        for name in [v for v in ds.data_vars if v.startswith("peak_")]:
-            peak = ds[name]
-            if "record" in peak.dims:
-                peak = peak.median("record")
-            columns = [d for d in peak.dims if d in ("node", "support", "axis")]
-            rows = [d for d in peak.dims if d not in columns]
-            table = (peak.stack(run=rows, at=columns) if rows else peak.stack(at=columns).expand_dims(run=[0]))
-            table = table.transpose("run", "at").to_pandas()
-            label = "median over the records of " if "record" in ds[name].dims else ""
-            typer.echo(f"\n{label}{name} ({ds[name].attrs.get('units', '')}):")
-            typer.echo(table.to_string(float_format=lambda x: f"{x:.4g}"))
+        lines = summarize(ds).lines()
+    typer.echo(f"{result}: " + "\n".join(lines))
 
 
 @app.command()

@@ -8,12 +8,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
-    "RUN_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES",
+    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES",
     "peak_name", "Measure", "MEASURES", "VARIABLES", "attributes",
 ]
 
 RUN_DIMS = ("variant", "damping", "scale", "record")
 """The axes of the run grid, in order; a campaign without records has only the first two."""
+
+LAYOUT_DIMS = ("mesh_node", "element", "element_end", "member", "hinge")
+"""The axes of the stored mesh layout (beside the result's own)."""
 
 STATUSES = ("ok", "diverged", "failed")
 """A run's status; the kernels return its index."""

@@ -14,7 +14,7 @@ from seisframe import SeisframeError
 from seisframe._errors import CampaignInterrupted
 from seisframe.campaign import Progress, run_campaign
 from seisframe.config import load_campaign
-from seisframe.store import RunStore, checkpoint_folder
+from seisframe.store import RunStore, checkpoint_folder, summarize
 
 from campaigns import PORTAL_FRAME, run_cli
 
@@ -110,6 +110,13 @@ def test_a_run_that_diverges_in_a_batch_leaves_its_neighbours_intact(tmp_path):
         assert np.isnan(ds.peak_displacement.sel(scale=1e12)).all()  # FORMATS.md: NaN peaks of runs not ok
         assert np.isnan(ds.displacement.sel(scale=1e12).isel(time=-1)).all()
         same(ds.sel(scale=[1.0]), ok, ["displacement", "peak_displacement", "reaction"])
+        # statistics are over the ok runs, and say how many were left out
+        summary = summarize(ds)
+        assert summary.statuses == {"ok": 4, "diverged": 4} and summary.left_out == 4
+        table = summary.peaks["peak_displacement"]
+        assert table.loc[(0, 0.02, 1.0), ("C", "x")] == float(ok.peak_displacement.sel(node="C", axis="x")[0, 0, 0, 0])
+        assert np.isnan(table.loc[(0, 0.02, 1e12)]).all()
+        assert any("4 runs not ok left out" in line for line in summary.lines())
 
 
 def test_an_extended_campaign_runs_only_its_new_runs(tmp_path):

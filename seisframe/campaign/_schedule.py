@@ -84,7 +84,7 @@ def dask_client(scheduler=None, workers=None):
         raise SeisframeError("--scheduler/--workers need Dask: pip install 'seisframe[dask]'") from None
     if scheduler is not None:
         try:
-            return Client(scheduler, timeout="10s")
+            return Client(scheduler, timeout="5s")
         except (OSError, TimeoutError, ValueError) as error:
             raise SeisframeError(f"--scheduler: cannot reach a Dask scheduler at {scheduler} ({error})") from None
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, host="127.0.0.1",

@@ -1,0 +1,88 @@
+"""What a result holds, as a library function: axes, run statuses, median peaks over the ok runs."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+
+from ..vocabulary import LAYOUT_DIMS, OK, QUANTITIES, STATUSES, peak_name
+
+__all__ = ["Summary", "summarize"]
+
+
+@dataclass(frozen=True)
+class Summary:
+    """A result in a few lines and tables.
+
+    Attributes
+    ----------
+    header : str
+        Version, analysis type, formulation and integrator.
+    sizes : dict of str to int
+        The dataset's axes.
+    statuses : dict of str to int
+        Runs per status (dynamic results).
+    frequencies : ndarray
+        Variant 0's first natural frequencies, Hz.
+    peaks : dict of str to pandas.DataFrame
+        For each ``peak_*``: rows variant × damping (× scale), columns node (or support) × axis, the
+        median over the records of the ok runs (NaN peaks of the others are left out).
+    left_out : int
+        Runs not ok, left out of the medians.
+    """
+
+    header: str
+    sizes: dict
+    statuses: dict = field(default_factory=dict)
+    frequencies: np.ndarray = field(default_factory=lambda: np.empty(0))
+    peaks: dict = field(default_factory=dict)
+    left_out: int = 0
+
+    def lines(self):
+        """The summary as text lines (what ``seisframe summary`` prints)."""
+        out = [self.header, "axes: " + ", ".join(f"{k} {v}" for k, v in self.sizes.items())]
+        if self.statuses:
+            out.append("runs: " + ", ".join(f"{n} {s}" for s, n in self.statuses.items()))
+        if self.frequencies.size:
+            out.append("first frequencies (Hz), variant 0: " + " ".join(f"{f:.4g}" for f in self.frequencies))
+        for name, table in self.peaks.items():
+            units = QUANTITIES[name.removeprefix("peak_")].units
+            label = "median over the records of " if "record" in self.sizes else ""
+            note = f", {self.left_out} runs not ok left out" if self.left_out else ""
+            out += ["", f"{label}{name} ({units}{note}):", table.to_string(float_format=lambda x: f"{x:.4g}")]
+        return out
+
+
+def _statuses(ds):
+    if "status" not in ds:
+        return {}
+    values, counts = np.unique(ds.status.values.astype(str), return_counts=True)
+    found = dict(zip(values, counts))
+    return {s: int(found[s]) for s in STATUSES if s in found}
+
+
+def _peak_table(peak: xr.DataArray):
+    if "record" in peak.dims:
+        peak = peak.median("record", skipna=True)
+    columns = [d for d in peak.dims if d in ("node", "support", "axis")]
+    rows = [d for d in peak.dims if d not in columns]
+    table = peak.stack(run=rows, at=columns) if rows else peak.stack(at=columns).expand_dims(run=[0])
+    return table.transpose("run", "at").to_pandas()
+
+
+def summarize(ds: xr.Dataset) -> Summary:
+    """Summarise a result dataset (see `Summary`)."""
+    header = (f"seisframe {ds.attrs.get('seisframe_version', '?')}, {ds.attrs.get('analysis_type', '?')}, "
+              f"{ds.attrs.get('formulation', '')} / {ds.attrs.get('integrator', '')}")
+    statuses = _statuses(ds)
+    peaks = {}
+    for q in QUANTITIES:
+        name = peak_name(q)
+        if name in ds:
+            peak = ds[name].where(ds.status.astype(str) == OK) if "status" in ds else ds[name]
+            peaks[name] = _peak_table(peak)
+    frequencies = ds.frequency.values[0] if "frequency" in ds else np.empty(0)
+    sizes = {k: v for k, v in ds.sizes.items() if k not in LAYOUT_DIMS}
+    return Summary(header=header, sizes=sizes, statuses=statuses, frequencies=frequencies, peaks=peaks,
+                   left_out=sum(n for s, n in statuses.items() if s != OK))
