@@ -164,11 +164,18 @@ def test_shape_is_the_stored_displacement_at_the_nearest_time(results):
         assert not g.complete and g.lines == [] and len(g.reference) == 3 and len(g.loose) == 4
 
 
-def test_members_from_node_names_without_the_campaign_text(results):
+def test_the_stored_mesh_layout_redraws_the_frame_without_the_campaign_text(results):
     with xr.open_dataset(results["all"]) as ds:
-        with_text = frame_geometry(ds)
         ds.attrs["campaign"] = ""
-        assert frame_geometry(ds).lines == with_text.lines
+        g = frame_geometry(ds)
+        assert g.complete and [[g.names[i] for i in line] for line in g.lines] == [
+            ["A", "A-B:1", "B"], ["B", "B-C:1", "C"], ["C", "C-D:1", "D"]]
+        # the drawn polylines are the stored elements, node to node
+        position = dict(zip(ds.mesh_node.values, ds.mesh_node_position.values))
+        drawn = [np.hypot(*(position[g.names[b]] - position[g.names[a]])) for line in g.lines
+                 for a, b in zip(line, line[1:])]
+        np.testing.assert_allclose(drawn, [1.5, 1.5, 2.0, 2.0, 1.5, 1.5])
+        assert len(drawn) == ds.sizes["element"]
 
 
 def test_matplotlib_is_imported_only_to_draw():

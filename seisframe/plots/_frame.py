@@ -1,18 +1,14 @@
 """The frame drawn from a result: members, the mesh polyline of each, magnification, the drawing itself."""
 from __future__ import annotations
 
-import re
-import tomllib
 from dataclasses import dataclass
 
 import numpy as np
 
+from .._errors import SeisframeError
+
 __all__ = ["Geometry", "frame_members", "member_chain", "frame_geometry", "frame_size", "auto_magnification",
            "draw_frame"]
-
-INTERIOR = re.compile(r"^(?P<member>.+):(?P<k>\d+)$")
-"""An interior mesh node: ``A-B:k`` is the k-th node from A on member A-B."""
-
 
 @dataclass(frozen=True)
 class Geometry:
@@ -39,34 +35,8 @@ class Geometry:
     complete: bool
 
 
-def _campaign_members(text):
-    """``(start, end, elements)`` of each member of a campaign's text; None if it cannot be read."""
-    try:
-        members = tomllib.loads(text)["frame"]["members"]
-        return [(str(m["from"]), str(m["to"]), int(m.get("elements", 1))) for m in members]
-    except (tomllib.TOMLDecodeError, KeyError, TypeError, ValueError):
-        return None
-
-
-def _inferred_members(names):
-    """Members with interior nodes, from the names ``A-B:k`` alone (one-element members are not seen)."""
-    present, last = set(names), {}
-    for name in names:
-        match = INTERIOR.match(name)
-        if match:
-            last[match["member"]] = max(last.get(match["member"], 0), int(match["k"]))
-    found = []
-    for prefix, k in last.items():
-        starts = sorted(a for a in present if prefix.startswith(a + "-") and prefix[len(a) + 1:] in present)
-        found += [(starts[0], prefix[len(starts[0]) + 1:], k + 1)] if starts else []
-    return found
-
-
 def frame_members(ds):
-    """The members of the frame as ``(start, end, elements)``.
-
-    From the campaign text the result keeps (attribute ``campaign``); without it, inferred from the names
-    of the interior nodes.
+    """The members of the frame as ``(start, end, elements)``, from the mesh layout the result stores.
 
     Parameters
     ----------
@@ -75,9 +45,17 @@ def frame_members(ds):
     Returns
     -------
     list of tuple
+
+    Raises
+    ------
+    SeisframeError
+        For a result that stores no mesh layout.
     """
-    members = _campaign_members(ds.attrs.get("campaign", ""))
-    return members if members is not None else _inferred_members([str(n) for n in ds["node"].values])
+    if "member_start" not in ds.coords:
+        raise SeisframeError("the result stores no mesh layout (member_start, member_end, member_elements): "
+                             "run its campaign again with this seisframe")
+    return [(str(a), str(b), int(n)) for a, b, n in
+            zip(ds.member_start.values, ds.member_end.values, ds.member_elements.values)]
 
 
 def member_chain(start, end, elements):
