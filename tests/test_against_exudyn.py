@@ -26,10 +26,7 @@ import sys
 import numpy as np
 import pytest
 
-try:
-    import exudyn  # noqa: F401
-except Exception:  # any failure to import (missing, broken build) skips the module
-    pytest.skip("exudyn cannot be imported", allow_module_level=True)
+import exudyn  # noqa: F401  (a reference: missing, it fails the suite)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import exudyn_reference as ref  # noqa: E402

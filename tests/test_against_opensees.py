@@ -7,10 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-try:  # OpenSeesPy raises RuntimeError, not ImportError, when Debian's BLAS/LAPACK are missing
-    import openseespy.opensees  # noqa: F401
-except Exception:
-    pytest.skip("openseespy cannot be imported (needs libblas3 and liblapack3)", allow_module_level=True)
+import openseespy.opensees  # noqa: F401  (a reference: missing, it fails the suite; it needs libblas3, liblapack3)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import opensees_reference as ref  # noqa: E402
