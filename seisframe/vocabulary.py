@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
-    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES",
+    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES", "SCALE_KINDS",
     "peak_name", "Measure", "MEASURES", "VARIABLES", "attributes",
 ]
 
@@ -54,6 +54,14 @@ QUANTITIES = {q.name: q for q in (
 """Every quantity a campaign may ask for in ``[output] quantities``."""
 
 HISTORY_QUANTITIES = tuple(QUANTITIES)
+
+
+SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
+    "factor": ("1", "scale factor"),
+    "pga": ("m/s^2", "target PGA"),
+    "sa": ("m/s^2", "target Sa(T, 5 %)"),
+}
+"""What the ``scale`` coordinate holds, by its attribute ``kind``."""
 
 
 def peak_name(quantity: str) -> str:

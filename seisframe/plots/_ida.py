@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._errors import SeisframeError
+from ..vocabulary import OK
 from ._figure import BOLD, THIN, new_figure
 from ._result import choose_axis, choose_location, choose_run, history_variable, scale_label
 
@@ -107,11 +108,11 @@ def ida_curves(ds, options):
     axis = choose_axis(ds, options.axis)
     status = ds["status"].isel(run.index).astype(str)
     sub = peaks.isel(run.index).sel(axis=axis)
-    dim, where, chosen = choose_location(sub, options.node, options.support, peaks=sub.where(status == "ok"))
+    dim, where, chosen = choose_location(sub, options.node, options.support, peaks=sub.where(status == OK))
     scale = ds["scale"].values.astype(float)
     order = np.argsort(scale, kind="stable")
     values = sub.sel({dim: where}).transpose("scale", "record").values[order]
-    on_curve = np.cumprod(status.transpose("scale", "record").values[order] == "ok", axis=0).astype(bool)
+    on_curve = np.cumprod(status.transpose("scale", "record").values[order] == OK, axis=0).astype(bool)
     infinite = np.where(on_curve, values, np.inf)
     return IdaCurves(
         scale=scale[order], peak=np.where(on_curve, values, np.nan), last_ok=on_curve.sum(axis=0) - 1,

@@ -7,20 +7,15 @@ import numpy as np
 
 from .._errors import SeisframeError
 from ..store import open_result
+from ..vocabulary import HISTORY_QUANTITIES as QUANTITIES
+from ..vocabulary import OK, RUN_DIMS as RUN_AXES
+from ..vocabulary import SCALE_KINDS
 
 __all__ = ["RUN_AXES", "SCALE_UNITS", "QUANTITIES", "Choice", "Run", "open_result", "choose_run", "run_label",
            "scale_label", "choose_axis", "choose_location", "history_variable", "names_list"]
 
-RUN_AXES = ("variant", "damping", "scale", "record")
-"""The axes of the run grid, in the dataset's order."""
-
-SCALE_UNITS = {"pga": "m/s^2", "sa": "m/s^2", "factor": "1"}
-"""Units of the ``scale`` coordinate for each of its kinds."""
-
-SCALE_NAMES = {"pga": "target PGA", "sa": "target Sa(T, 5 %)", "factor": "scale factor"}
-
-QUANTITIES = ("displacement", "velocity", "acceleration", "reaction")
-"""The response histories a dynamic result may keep."""
+SCALE_UNITS = {kind: units for kind, (units, _) in SCALE_KINDS.items()}
+SCALE_NAMES = {kind: name for kind, (_, name) in SCALE_KINDS.items()}
 
 
 @dataclass(frozen=True)
@@ -179,7 +174,7 @@ def run_label(ds, index):
         parts.append(f"record {ds['record'].values[index['record']]}")
     if "status" in ds and set(ds["status"].dims) <= set(index):
         status = str(ds["status"].isel({d: index[d] for d in ds["status"].dims}).values)
-        parts += [] if status == "ok" else [f"status {status}"]
+        parts += [] if status == OK else [f"status {status}"]
     return ", ".join(parts)
 
 
