@@ -245,3 +245,36 @@ def test_errors_before_running_are_one_line(tmp_path):
     with pytest.raises(SeisframeError, match="critical central-difference step"):
         run_campaign(cf)
     assert not (tmp_path / "out.nc.partial").exists()
+
+
+def test_progress_is_told_in_runs_and_quiet_is_silent(tmp_path):
+    cf = portal(tmp_path)
+    result = run_cli("run", cf.path, "-o", tmp_path / "a.nc")
+    assert result.exit_code == 0
+    said = result.stderr.splitlines()
+    assert said[0] == "16 runs" and said[1].startswith("compiling the kernels")
+    assert "16/16 runs" in result.stderr  # not a terminal: log lines, the last one at the end
+    quiet = run_cli("run", cf.path, "-o", tmp_path / "b.nc", "--quiet")
+    assert quiet.exit_code == 0 and quiet.stderr == ""
+    again = run_cli("run", cf.path, "-o", tmp_path / "a.nc")
+    assert again.stderr.splitlines()[0] == "16 runs: 16 kept from an earlier run, 0 to run"
+
+
+def test_ctrl_c_stops_the_process_at_once_and_says_what_is_kept(tmp_path):
+    cf = portal(tmp_path, analysis='formulation = "ancf"', duration=20.0)
+    target = tmp_path / "out.nc"
+    folder = checkpoint_folder(target)
+    job = subprocess.Popen([sys.executable, "-m", "seisframe", "run", str(cf.path), "-o", str(target),
+                            "--threads", "1", "--batch-size", "1"], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list(folder.glob("*.npz")) and job.poll() is None:
+        time.sleep(0.005)
+    job.send_signal(signal.SIGINT)
+    stopped = time.monotonic()
+    _, err = job.communicate(timeout=60)
+    assert time.monotonic() - stopped < 2.0  # at once: the run in flight is not waited for
+    assert job.returncode == 130
+    last = err.strip().splitlines()[-1]
+    kept = len(list(folder.glob("*.npz")))
+    assert last == f"seisframe: interrupted: {kept} of 16 runs are kept in {folder}; run the same command again to resume"
+    assert kept >= 1 and not target.exists()
