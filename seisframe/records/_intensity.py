@@ -8,12 +8,20 @@ describe the input the frame receives.  Process the record first (`remove_mean`,
 import math
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 
 from ._process import pga
 from ._read import STANDARD_GRAVITY
 
 __all__ = ["intensity_measures"]
+
+
+def _cumulative_trapezoid(y, dx):
+    """``scipy.integrate.cumulative_trapezoid(y, dx=dx, initial=0.0)``, the same arithmetic (so the same
+    bits) without importing scipy.integrate, which pulls in scipy.special and scipy.optimize (~0.3 s)."""
+    out = np.empty(len(y))
+    out[0] = 0.0
+    np.cumsum(dx * (y[1:] + y[:-1]) / 2.0, out=out[1:])
+    return out
 
 
 def intensity_measures(record):
@@ -33,9 +41,9 @@ def intensity_measures(record):
         ``cav`` the cumulative absolute velocity ``integral |a| dt`` (m/s).
     """
     a, dt = record.acceleration, record.dt
-    velocity = cumulative_trapezoid(a, dx=dt, initial=0.0)
-    displacement = cumulative_trapezoid(velocity, dx=dt, initial=0.0)
-    arias = math.pi / (2.0 * STANDARD_GRAVITY) * cumulative_trapezoid(a * a, dx=dt, initial=0.0)
+    velocity = _cumulative_trapezoid(a, dt)
+    displacement = _cumulative_trapezoid(velocity, dt)
+    arias = math.pi / (2.0 * STANDARD_GRAVITY) * _cumulative_trapezoid(a * a, dt)
     return {
         "pga": pga(record),
         "pgv": float(np.max(np.abs(velocity))),

@@ -2,14 +2,14 @@
 
 Acceleration is in m/s^2, times and time steps in s, frequencies in Hz throughout.  The filters are
 zero-phase Butterworth filters (`scipy.signal.sosfiltfilt`, forward and backward: the effective order
-is twice ``order`` and the gain at a corner frequency is 1/2, -6 dB).
+is twice ``order`` and the gain at a corner frequency is 1/2, -6 dB). scipy.signal is imported by the
+functions that filter or taper, not with the module: it costs ~0.5 s and most campaigns use neither.
 """
 
 import dataclasses
 import math
 
 import numpy as np
-import scipy.signal
 
 from seisframe._errors import SeisframeError
 
@@ -80,7 +80,9 @@ def taper(record, fraction=0.05):
     """
     if not 0.0 <= fraction <= 0.5:
         raise SeisframeError(f"record {record.name!r}: taper fraction {fraction!r} is not in [0, 0.5]")
-    window = scipy.signal.windows.tukey(record.npts, alpha=2.0 * fraction)
+    from scipy.signal.windows import tukey
+
+    window = tukey(record.npts, alpha=2.0 * fraction)
     return _with(record, record.acceleration * window)
 
 
@@ -91,7 +93,9 @@ def _filter(record, sos):
         raise SeisframeError(
             f"record {record.name!r}: {record.npts} samples are too few to filter (need > {padlen})"
         )
-    return scipy.signal.sosfiltfilt(sos, record.acceleration, padlen=padlen)
+    from scipy.signal import sosfiltfilt
+
+    return sosfiltfilt(sos, record.acceleration, padlen=padlen)
 
 
 def bandpass(record, low, high, order=4):
@@ -110,7 +114,9 @@ def bandpass(record, low, high, order=4):
         raise SeisframeError(
             f"record {record.name!r}: band {low!r}..{high!r} Hz is not inside 0..{nyquist:g} Hz (Nyquist)"
         )
-    sos = scipy.signal.butter(order, [low, high], btype="bandpass", fs=1.0 / record.dt, output="sos")
+    from scipy.signal import butter
+
+    sos = butter(order, [low, high], btype="bandpass", fs=1.0 / record.dt, output="sos")
     return _with(record, _filter(record, sos))
 
 
@@ -125,7 +131,9 @@ def resample(record, dt):
     acc = record.acceleration
     if dt > record.dt:
         corner = _ANTI_ALIAS * 0.5 / dt
-        sos = scipy.signal.butter(4, corner, btype="lowpass", fs=1.0 / record.dt, output="sos")
+        from scipy.signal import butter
+
+        sos = butter(4, corner, btype="lowpass", fs=1.0 / record.dt, output="sos")
         acc = _filter(record, sos)
     n = int(math.floor(record.duration / dt * (1.0 + 1e-12))) + 1
     if n < 2:

@@ -1,6 +1,5 @@
 """Natural modes about a state: ``K_t φ = ω² M φ``; rigid-body modes at zero frequency."""
 import numpy as np
-import scipy.linalg
 
 from .._errors import SeisframeError
 from ._forces import add_axial_tangent_dense
@@ -40,7 +39,9 @@ def natural_modes(mass, stiffness):
         When the stiffness has a negative eigenvalue beyond rounding: the state is unstable (the
         frame buckles under its loads).
     """
-    omega2, shapes = scipy.linalg.eigh(stiffness, mass)
+    from scipy.linalg import eigh  # on use: `import seisframe.solvers` stays free of scipy.linalg
+
+    omega2, shapes = eigh(stiffness, mass)
     zero = RIGID_TOLERANCE * omega2.max()
     if omega2[0] < -zero:
         raise SeisframeError(

@@ -11,7 +11,6 @@ coupled system): ``x₊ = E₁₁ x + E₁₂ p + E₁₃ (p₊ − p)/Δt`` wit
 ``[[A, B, 0], [0, 0, I], [0, 0, 0]] Δt``. The only error is the truncation to m modes.
 """
 import numpy as np
-from scipy.linalg import expm
 
 from ._record import is_diverged, record_state
 from .._jit import jit
@@ -39,6 +38,8 @@ def modal_operators(modes, mass, damping, stiffness, load, ground_influence, dt)
         E11 (2m, 2m), E12 (2m, 2), E13 (2m, 2) and the acceleration map: ``η̈ = G x + H p`` with
         G (m, 2m) and H (m, 2).
     """
+    from scipy.linalg import expm  # on use: only the modal integrator needs it
+
     m = modes.shape[1]
     stiff = modes.T @ stiffness @ modes
     damp = modes.T @ damping @ modes
