@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import CampaignInterrupted
-from ..store import (ModalResult, RunStore, StaticResult, build_dataset, read_finished, write_dataset,
-                     write_dynamic)
+from .. import store
+from ..store import ModalResult, RunStore, StaticResult, read_finished
 from ..vocabulary import STATUSES
 from ._batch import run_batch
 from ._plan import DynamicPlan, frame_info, plan_dynamic, same_nodes
@@ -108,10 +108,10 @@ def run_campaign(campaign_file, output=None, *, force=False, workers=None, sched
     target = output_path(campaign_file, output)
     kind = campaign_file.campaign.analysis.type
     if kind == "static":
-        write_dataset(build_dataset(_static(campaign_file)), target)
+        store.write_dataset(store.build_dataset(_static(campaign_file)), target)
         return CampaignReport(target, kind)
     if kind == "modal":
-        write_dataset(build_dataset(_modal(campaign_file)), target)
+        store.write_dataset(store.build_dataset(_modal(campaign_file)), target)
         return CampaignReport(target, kind)
     plan = plan_dynamic(campaign_file, force)
     return _run_dynamic(plan, target, progress or Progress(), workers, scheduler, batch_size)
@@ -152,7 +152,7 @@ class _Outcome:
 
     def counts(self):
         values, counts = np.unique(self.status.astype(str), return_counts=True)
-        return {v: int(c) for v, c in zip(values, counts) if v in STATUSES}
+        return {str(v): int(c) for v, c in zip(values, counts) if v in STATUSES}
 
 
 def _histories(plan: DynamicPlan, finished):
@@ -173,8 +173,8 @@ def _compile(plan: DynamicPlan, progress):
 def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_size):
     outcome = _Outcome(plan)
     wanted = set(plan.positions)
-    with RunStore(target) as store:
-        found, discarded = store.finished(wanted)
+    with RunStore(target) as finished_runs:
+        found, discarded = finished_runs.finished(wanted)
         for run, status, peaks, _ in read_finished(list(found.values()), plan.quantities, False):
             outcome.place(run.key, status, peaks)
         todo = [k for k in plan.positions if k not in found]
@@ -185,7 +185,7 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
 
             def keep(result):
                 nonlocal done
-                store.save(result.name, result.keys, result.status, result.peaks, result.histories)
+                finished_runs.save(result.name, result.keys, result.status, result.peaks, result.histories)
                 for row, key in enumerate(result.keys):
                     outcome.place(key, result.status[row], {q: v[row] for q, v in result.peaks.items()})
                 done += len(result.keys)
@@ -195,12 +195,12 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
             try:
                 execute(plan.tasks(todo, size), keep, workers=workers, scheduler=scheduler)
             except KeyboardInterrupt:
-                raise CampaignInterrupted(done, len(wanted), store.folder) from None
+                raise CampaignInterrupted(done, len(wanted), finished_runs.folder) from None
         progress.writing(target)
-        finished = store.finished(wanted)[0] if plan.histories else {}
-        write_dynamic(plan.result(outcome.status, outcome.peaks), target,
+        finished = finished_runs.finished(wanted)[0] if plan.histories else {}
+        store.write_dynamic(plan.result(outcome.status, outcome.peaks), target,
                       _histories(plan, list(finished.values())))
-        store.finish()
+        finished_runs.finish()
     return CampaignReport(target, "dynamic", runs=int(np.prod(plan.shape)), computed=len(todo), kept=len(found),
                           discarded=discarded, statuses=outcome.counts())
 
