@@ -4,7 +4,8 @@ Planning reads and checks everything (records, variants, steps) before any file 
 refused campaign leaves nothing behind. Each run of the grid (variant × damping × scale × record) gets
 a key, a fingerprint of what its response depends on: the variant's model and analysis settings, the
 damping actually used (α, β), the record (its file's bytes, units, channel, processing, time factor),
-the scale factor applied, the time grid and what is recorded. Two runs with one key have one response
+the scale factor applied, the time grid, what is recorded, seisframe's version and whether fastmath
+is on. Two runs with one key have one response
 (it is computed once); a stored run whose key the campaign still has is not run again.
 """
 from __future__ import annotations
@@ -18,6 +19,7 @@ from functools import cached_property
 import numpy as np
 
 from .. import __version__
+from .._jit import FASTMATH
 from ..store import DynamicResult, FrameInfo, RecordInfo
 from ..vocabulary import FAILED
 from ._batch import BatchTask
@@ -218,7 +220,7 @@ def _run_keys(campaign_file, plan_parts) -> np.ndarray:
     dt, n_steps, factors, rayleigh, nodes = plan_parts
     output = json.dumps({"nodes": nodes, "quantities": list(c.output.quantities), "every": c.output.every,
                          "histories": c.output.histories})
-    base = _digest(__version__, repr(dt), n_steps, output)
+    base = _digest(__version__, FASTMATH, repr(dt), n_steps, output)
     variants = [_variant_digest(cv) for cv in campaign_file.variants]
     records = _record_digests(campaign_file) or ["no ground motion"]
     n_var, n_damp = rayleigh.shape[:2]
