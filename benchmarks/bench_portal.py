@@ -1,12 +1,17 @@
 """Portal of FORMATS.md, `linear`, Newmark, 6000 steps: seisframe against OpenSeesPy in the same run.
 
-    python benchmarks/bench_portal.py [--repeat 5]
+    python benchmarks/bench_portal.py [--repeat 5] [--runs 16,64,256]
 
 The model is the same in both codes: three members of 4 elements (12 in all), A fixed, D pinned,
 500 kg at B, Newmark average acceleration, dt = 0.005 s, 6000 steps, Rayleigh damping, under El Centro
 1940 (180) scaled to 3 m/s^2. seisframe's time is one run after the kernels have compiled (they
 compile once per process); OpenSeesPy's is its analysis loop (`analyze` calls only, both with the
 default per-step factorisation and with the factor-once option). Prints seconds per run and the ratio.
+
+Many runs of one frame (`run_many` with the record scaled differently in each run) go through the
+batched kernel (one factor, the runs stepped together, `seisframe.solvers._batch`) on 1 and on 2
+threads; their time is the whole `run_many` call (output arrays included) divided by the runs. Each
+figure is the best of --repeat.
 """
 import argparse
 import sys
@@ -42,12 +47,12 @@ def seisframe_model():
     return build_model(frame, {"s": Section(**SECTION)})
 
 
-def time_seisframe(model, ag, alpha, beta, repeat, formulation="linear", runs=1):
+def time_seisframe(model, ag, alpha, beta, repeat, formulation="linear", runs=1, workers=None):
     outputs = make_outputs(model, ["B", "C"])
-    grounds = np.tile(ag, (runs, 1))
+    grounds = ag[None, :] * np.linspace(0.5, 1.5, runs)[:, None] if runs > 1 else ag[None, :]
     u0 = np.zeros(model.n_coordinates)
-    kwargs = dict(alpha=alpha, beta=beta, quantities=("displacement", "acceleration"))
-    run_many(model, formulation, "newmark", outputs, grounds[:1], DT, u0, **kwargs)  # compile
+    kwargs = dict(alpha=alpha, beta=beta, quantities=("displacement", "acceleration"), workers=workers)
+    run_many(model, formulation, "newmark", outputs, grounds[:16], DT, u0, **kwargs)  # compile
     best = np.inf
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -72,26 +77,31 @@ def time_opensees(ag, alpha, beta, repeat, factor_once):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--runs", default="16,64,256", help="run counts of the batched figures")
     args = parser.parse_args()
     model = seisframe_model()
     omega, _, rigid = natural_modes(model.mass_matrix, model.stiffness)
     alpha, beta = rayleigh_coefficients(omega[rigid:], 0.05, [1, 2])
     ag = ground()
-    ours, result = time_seisframe(model, ag, alpha, beta, args.repeat)
-    ours_ancf, _ = time_seisframe(model, ag, alpha, beta, args.repeat, "ancf")
-    batch, _ = time_seisframe(model, ag, alpha, beta, args.repeat, runs=16)
+    ours, result = time_seisframe(model, ag, alpha, beta, args.repeat, workers=1)
+    ours_ancf, _ = time_seisframe(model, ag, alpha, beta, args.repeat, "ancf", workers=1)
+    many = {(runs, workers): time_seisframe(model, ag, alpha, beta, args.repeat, runs=runs, workers=workers)[0]
+            for runs in map(int, args.runs.split(",")) for workers in (1, 2)}
     theirs, ref = time_opensees(ag, alpha, beta, args.repeat, False)
     theirs_once, _ = time_opensees(ag, alpha, beta, args.repeat, True)
     ux = result["displacement"][0, :, 0]
     ux_ref = ref["displacement"]["B"][:, 0]
     diff = np.abs(ux - ux_ref).max() / np.abs(ux_ref).max()
     print(f"portal, 12 elements, {model.n_coordinates} coordinates, Newmark, {STEPS} steps of {DT} s")
-    print(f"seisframe linear, one run           {ours * 1e3:8.2f} ms  ({ours / STEPS * 1e6:6.2f} us/step)")
-    print(f"seisframe linear, 16 runs, 2 threads {batch * 1e3:7.2f} ms a run")
-    print(f"seisframe ancf (Newton), one run     {ours_ancf * 1e3:7.2f} ms  ({ours_ancf / STEPS * 1e6:6.2f} us/step)")
-    print(f"OpenSeesPy, refactor each step      {theirs * 1e3:8.2f} ms  ({theirs / STEPS * 1e6:6.2f} us/step)")
-    print(f"OpenSeesPy, factor once             {theirs_once * 1e3:8.2f} ms  ({theirs_once / STEPS * 1e6:6.2f} us/step)")
-    print(f"ratio OpenSeesPy / seisframe linear: {theirs / ours:.1f} (factor once: {theirs_once / ours:.1f})")
+    print(f"seisframe linear, one run              {ours * 1e3:8.2f} ms  ({ours / STEPS * 1e6:6.2f} us/step)")
+    for (runs, workers), t in many.items():
+        label = f"{runs} runs, {workers} thread{'s' * (workers > 1)}"
+        print(f"seisframe linear, {label:21s}{t * 1e3:8.2f} ms a run  ({t / STEPS * 1e6:6.3f} us/step a run; "
+              f"{theirs / t:5.0f}x OpenSeesPy, {theirs_once / t:4.0f}x factor once)")
+    for label, t in (("seisframe ancf (Newton), one run", ours_ancf), ("OpenSeesPy, refactor each step", theirs),
+                     ("OpenSeesPy, factor once", theirs_once)):
+        print(f"{label:39s}{t * 1e3:8.2f} ms  ({t / STEPS * 1e6:6.2f} us/step)")
+    print(f"ratio OpenSeesPy / seisframe linear, one run: {theirs / ours:.1f} (factor once: {theirs_once / ours:.1f})")
     print(f"peak |u_x(B)| differs by {diff:.2e} of its peak between the two codes")
 
 

@@ -18,6 +18,11 @@ KERNEL_TESTS = [
     "test_dynamics.py::test_internal_force_and_tangent_of_a_frame",
     "test_dynamics.py::test_implicit_run_matches_dense_newton",
     "test_dynamics.py::test_central_difference_run_matches_dense_reference",
+    "test_batch.py::test_multi_column_band_kernels_equal_the_one_column_ones",
+    *(f"test_batch.py::test_a_batch_equals_the_runs_done_one_at_a_time[{i}-5runs]"
+      for i in ("newmark", "hht", "central-difference")),
+    *(f"test_batch.py::test_a_run_lost_in_a_batch_is_marked_and_its_neighbours_are_intact[{i}-nan]"
+      for i in ("newmark", "hht", "central-difference")),
 ]
 
 

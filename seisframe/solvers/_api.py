@@ -7,6 +7,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from .._errors import SeisframeError
+from ._batch import central_difference_batch, explicit_factor, implicit_batch, implicit_factor
 from ._explicit import central_difference_run
 from ._implicit import implicit_run
 from ._modal import natural_modes, tangent_stiffness
@@ -100,6 +101,12 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
              workers=None):
     """Run one frame under many ground-acceleration histories, spread over threads.
 
+    `linear` runs by Newmark, HHT or central difference share one factor of the effective matrix and
+    are stepped in batches of up to `BATCH` runs together (`seisframe.solvers._batch`), each thread
+    one batch at a time; the others (`ancf`, modal superposition, or fewer than `SMALL` runs a
+    thread) go one run at a time a thread. Either way each run gets the numbers its one-run kernel
+    gives it alone.
+
     Parameters
     ----------
     model : seisframe.model.Model
@@ -137,6 +144,79 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     n_records = (n_samples - 1) // outputs.every + 1
     out = _empty_records(n_runs, n_records, outputs, len(system.reaction_load), quantities)
     v0 = np.zeros_like(u0)
+    workers = workers or os.cpu_count() or 1
+    if (formulation == "linear" and integrator in ("newmark", "hht", "central-difference")
+            and n_runs >= SMALL * workers):
+        codes = _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers)
+    else:
+        codes = _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt, u0, v0, alpha, beta,
+                                hht_alpha, tolerance, max_iterations, modes, out, workers)
+    names = ("displacement", "velocity", "acceleration", "reaction")
+    result = dict(zip(names, out))
+    result["status"] = np.array([STATUS[c] for c in codes])
+    return result
+
+
+BATCH = 128
+"""Most runs a batched kernel steps together. On the portal of benchmarks/bench_portal.py (47
+coordinates, half-bandwidth 7) a Newmark run-step costs 1.16 µs in a batch of 8, 0.54 in 32, 0.46 in
+128, 0.43-0.44 in 256-384 and 0.54 in 512, when the state outgrows the second-level cache; one run
+alone by `implicit_run` 1.8 µs."""
+
+SMALL = 6
+"""With fewer runs than this a thread, the runs go one at a time through the one-run kernels, which
+are then faster (a batch of 4: 2.1 µs a run-step) and give the same numbers."""
+
+
+def batches(n_runs, workers, size=None):
+    """Split runs 0..n_runs-1 into contiguous (start, stop) batches of at most ``size`` runs (default
+    `BATCH`), as even as possible, their number a multiple of ``workers`` where there are enough runs
+    (no idle thread)."""
+    size = size or BATCH
+    per_worker = -(-n_runs // workers)
+    count = workers * -(-per_worker // size) if n_runs >= workers else n_runs
+    count = max(1, min(count, n_runs))
+    edges = np.linspace(0, n_runs, count + 1).round().astype(int)
+    return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+
+
+def _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers):
+    """`linear` runs: the effective matrix factored once, the runs stepped in batches, one batch at a
+    time a thread (the kernels release the GIL). Status codes (n_runs,)."""
+    n_runs = ground.shape[0]
+    codes = np.full(n_runs, STATUS.index("failed"), dtype=np.int64)
+    factor = np.empty_like(system.mass)
+    if integrator == "central-difference":
+        if not explicit_factor(system, dt, factor):
+            return codes  # every record stays NaN, as the one-run kernel leaves them
+
+        def one(span):
+            a, b = span
+            central_difference_batch(system, factor, outputs, ground[a:b], dt, u0, v0, *(o[a:b] for o in out),
+                                     codes[a:b])
+    else:
+        alpha = 0.0 if integrator == "newmark" else hht_alpha
+        if not implicit_factor(system, dt, alpha, factor):
+            return codes
+
+        def one(span):
+            a, b = span
+            implicit_batch(system, factor, outputs, ground[a:b], dt, alpha, u0, v0, *(o[a:b] for o in out),
+                           codes[a:b])
+    spans = batches(n_runs, workers)
+    if len(spans) == 1 or workers == 1:
+        for span in spans:
+            one(span)
+    else:
+        with ThreadPoolExecutor(max_workers=min(workers, len(spans))) as pool:
+            list(pool.map(one, spans))
+    return codes
+
+
+def _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt, u0, v0, alpha, beta, hht_alpha,
+                    tolerance, max_iterations, modes, out, workers):
+    """Each run by its one-run kernel (`ancf`, modal superposition), the runs spread over threads."""
+    n_runs = ground.shape[0]
     run = _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, tolerance, max_iterations,
                   modes, formulation)
     codes = np.zeros(n_runs, dtype=np.int64)
@@ -144,17 +224,13 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     def one(r):
         codes[r] = run(system, outputs, ground[r], *(o[r] for o in out))
 
-    workers = workers or os.cpu_count() or 1
     if n_runs == 1 or workers == 1:
         for r in range(n_runs):
             one(r)
     else:
         with ThreadPoolExecutor(max_workers=workers) as pool:
             list(pool.map(one, range(n_runs)))
-    names = ("displacement", "velocity", "acceleration", "reaction")
-    result = dict(zip(names, out))
-    result["status"] = np.array([STATUS[c] for c in codes])
-    return result
+    return codes
 
 
 def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, tolerance, max_iterations, modes,
