@@ -26,7 +26,7 @@ RECORDS = {"elcentro": "RSN6_IMPVALL.I_I-ELC180-hor1.AT2", "corralitos": "RSN753
 
 
 def portal(tmp_path, *, records=("elcentro", "corralitos"), scale="factor = [0.5, 1.0]", zeta="[0.02, 0.05]",
-           analysis='formulation = "linear"', output="", name="portal.toml", duration=2.0):
+           analysis='formulation = "linear"', output="", name="portal.toml", duration=2.0, dt=0.01):
     blocks = "".join(f'[[records]]\nname = "{r}"\nfile = "{(CLASSIC / RECORDS[r]).as_posix()}"\n' for r in records)
     text = PORTAL_FRAME + f"""
 [damping]
@@ -35,7 +35,7 @@ zeta = {zeta}
 [scale]
 {scale}
 [analysis]
-dt = 0.01
+dt = {dt}
 duration = {duration}
 {analysis}
 [output]
@@ -160,7 +160,7 @@ def test_ctrl_c_keeps_the_finished_batches_and_the_rerun_equals_an_uninterrupted
 
 
 def test_sigkill_at_any_moment_then_resume_equals_an_uninterrupted_run(tmp_path):
-    cf = portal(tmp_path, analysis='formulation = "ancf"', duration=20.0)
+    cf = portal(tmp_path, analysis='formulation = "ancf"', duration=20.0, dt=0.002)  # ~0.1 s a run
     whole = run_campaign(cf, tmp_path / "whole.nc")
     target = tmp_path / "out.nc"
     folder = checkpoint_folder(target)
@@ -171,7 +171,7 @@ def test_sigkill_at_any_moment_then_resume_equals_an_uninterrupted_run(tmp_path)
         time.sleep(0.005)
     job.send_signal(signal.SIGKILL)
     job.wait()
-    kept = len([p for p in folder.glob("*.npz") if not p.name.endswith(".tmp.npz")])
+    kept = len(list(folder.glob("*.npz")))
     assert 3 <= kept < 16 and not target.exists()
     result = run_cli("run", cf.path, "-o", target)
     assert result.exit_code == 0, result.output
@@ -261,7 +261,7 @@ def test_progress_is_told_in_runs_and_quiet_is_silent(tmp_path):
 
 
 def test_ctrl_c_stops_the_process_at_once_and_says_what_is_kept(tmp_path):
-    cf = portal(tmp_path, analysis='formulation = "ancf"', duration=20.0)
+    cf = portal(tmp_path, analysis='formulation = "ancf"', duration=20.0, dt=0.002)  # ~0.1 s a run
     target = tmp_path / "out.nc"
     folder = checkpoint_folder(target)
     job = subprocess.Popen([sys.executable, "-m", "seisframe", "run", str(cf.path), "-o", str(target),

@@ -99,7 +99,7 @@ class RunStore:
     # -- the pieces -------------------------------------------------------------------------------
     def pieces(self):
         """The checkpoint's piece files."""
-        return sorted(p for p in self.folder.glob("*.npz") if not p.name.endswith(".tmp.npz"))
+        return sorted(self.folder.glob("*.npz"))
 
     def save(self, name, keys, status, peaks, histories=None):
         """Keep a finished batch at once (whole or not at all).
@@ -116,8 +116,9 @@ class RunStore:
         arrays.update({peak_name(q): v for q, v in peaks.items()})
         arrays.update({f"history_{q}": v for q, v in (histories or {}).items()})
         path = self.folder / f"{name}.npz"
-        tmp = self.folder / f"{name}.tmp.npz"
-        np.savez(tmp, **arrays)
+        tmp = self.folder / f"{name}.npz.tmp"  # not a piece until renamed
+        with open(tmp, "wb") as handle:
+            np.savez(handle, **arrays)
         os.replace(tmp, path)
 
     def finished(self, wanted):
