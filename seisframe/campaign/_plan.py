@@ -31,7 +31,7 @@ __all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "BATCH_BYT
 
 MAX_BATCH = 128
 """Most runs in one batch."""
-BATCH_BYTES = 64 * 2**20
+BATCH_BYTES = 32 * 2**20
 """Most bytes of histories one batch holds."""
 
 

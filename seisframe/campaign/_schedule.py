@@ -1,8 +1,9 @@
 """Spreading batches over the local cores (threads: the kernels release the GIL) or a Dask cluster.
 
 Either way the caller's thread alone receives the results, in the order they finish, and writes them:
-HDF5 and netCDF-C are not thread-safe, so there is one writer. At most two batches a worker are in
-flight, so memory is bounded by the batch, not by the campaign.
+HDF5 and netCDF-C are not thread-safe, so there is one writer. At most one batch a worker and one
+more are in flight (the next is ready when a worker finishes), so memory is bounded by the batch, not
+by the campaign.
 """
 from __future__ import annotations
 
@@ -45,7 +46,7 @@ def _execute_local(tasks, on_result, workers):
     pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="seisframe")
     pending = set()
     try:
-        for task in itertools.islice(tasks, 2 * workers):
+        for task in itertools.islice(tasks, workers + 1):
             pending.add(pool.submit(run_batch, task))
         while pending:
             done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
@@ -62,7 +63,7 @@ def _execute_dask(tasks, on_result, client):
 
     n_workers = max(1, len(client.scheduler_info().get("workers", {})))
     tasks = iter(tasks)
-    futures = [client.submit(run_batch, task, pure=False) for task in itertools.islice(tasks, 2 * n_workers)]
+    futures = [client.submit(run_batch, task, pure=False) for task in itertools.islice(tasks, n_workers + 1)]
     flow = as_completed(futures)
     try:
         for future in flow:

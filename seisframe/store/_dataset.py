@@ -185,7 +185,10 @@ def _record_coords(result: DynamicResult):
 
 
 def _time_variable(nc, name, dims, chunks):
+    """A history variable, one chunk a run; each chunk is written whole, once, so no chunk cache
+    (netCDF-C's default keeps tens of MiB a variable)."""
     var = nc.createVariable(name, "f8", dims, fill_value=np.nan, chunksizes=chunks)
+    var.set_var_chunk_cache(size=0, nelems=0)
     var.setncatts(attributes(name))
     return var
 
