@@ -84,7 +84,7 @@ def main():
         ours = whole_process(run + ["-o", str(Path(folder) / "out.nc"), "--threads", "2"])
         with xr.open_dataset(Path(folder) / "out.nc") as ds:
             tip = ds.displacement.sel(node="T").values[:, 0] + np.array([ARM, 0.0])  # (variant, time, axis)
-            statuses = set(ds.status.values.ravel())
+            statuses = {str(s) for s in ds.status.values.ravel()}
     start = time.perf_counter()
     difference = 0.0
     for k, modulus in enumerate(moduli(args.variants)):

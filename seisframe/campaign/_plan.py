@@ -148,7 +148,8 @@ class DynamicPlan:
         return int(max(1, min(MAX_BATCH, by_memory, math.ceil(runs / (4 * max(workers, 1))))))
 
     def tasks(self, keys, size):
-        """The batches of the given run keys: runs of one variant × damping, `size` at most a batch.
+        """The batches of the given run keys: runs of one variant × damping, `size` at most a batch,
+        the runs of each variant × damping split into near-equal batches.
 
         Yields
         ------
@@ -162,8 +163,9 @@ class DynamicPlan:
         for (iv, idamp), runs in groups.items():
             variant, cv = self.variants[iv], c.variants[iv]
             alpha, beta = self.rayleigh[iv, idamp]
-            for start in range(0, len(runs), size):
-                chunk = runs[start: start + size]
+            n_batches = -(-len(runs) // size)
+            for k in range(n_batches):  # near-equal batches: no small last one to wait for
+                chunk = runs[k * len(runs) // n_batches: (k + 1) * len(runs) // n_batches]
                 ground = np.stack([self.factors[iv, s, r] * self.unit[r] for _, s, r in chunk])
                 yield BatchTask(
                     name=f"v{iv}-d{idamp}-{chunk[0][0][:16]}", keys=tuple(k for k, _, _ in chunk), variant=iv,

@@ -180,26 +180,26 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
         todo = [k for k in plan.positions if k not in found]
         progress.planned(len(wanted), len(found), discarded)
         done = len(found)
-        if todo:
-            _compile(plan, progress)
 
-            def keep(result):
-                nonlocal done
-                finished_runs.save(result.name, result.keys, result.status, result.peaks, result.histories)
-                for row, key in enumerate(result.keys):
-                    outcome.place(key, result.status[row], {q: v[row] for q, v in result.peaks.items()})
-                done += len(result.keys)
-                progress.advance(len(result.keys), result.status)
+        def keep(result):
+            nonlocal done
+            finished_runs.save(result.name, result.keys, result.status, result.peaks, result.histories)
+            for row, key in enumerate(result.keys):
+                outcome.place(key, result.status[row], {q: v[row] for q, v in result.peaks.items()})
+            done += len(result.keys)
+            progress.advance(len(result.keys), result.status)
 
-            size = batch_size or plan.batch_size(_workers(workers, scheduler), len(todo))
-            try:
+        try:
+            if todo:
+                _compile(plan, progress)
+                size = batch_size or plan.batch_size(_workers(workers, scheduler), len(todo))
                 execute(plan.tasks(todo, size), keep, workers=workers, scheduler=scheduler)
-            except KeyboardInterrupt:
-                raise CampaignInterrupted(done, len(wanted), finished_runs.folder) from None
-        progress.writing(target)
-        finished = finished_runs.finished(wanted)[0] if plan.histories else {}
-        store.write_dynamic(plan.result(outcome.status, outcome.peaks), target,
-                      _histories(plan, list(finished.values())))
+            progress.writing(target)
+            finished = finished_runs.finished(wanted)[0] if plan.histories else {}
+            store.write_dynamic(plan.result(outcome.status, outcome.peaks), target,
+                                _histories(plan, list(finished.values())))
+        except KeyboardInterrupt:  # what is finished stays in the folder; the result is untouched
+            raise CampaignInterrupted(done, len(wanted), finished_runs.folder) from None
         finished_runs.finish()
     return CampaignReport(target, "dynamic", runs=int(np.prod(plan.shape)), computed=len(todo), kept=len(found),
                           discarded=discarded, statuses=outcome.counts())
