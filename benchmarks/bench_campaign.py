@@ -86,6 +86,24 @@ def seisframe_run(campaign, output, threads):
     return run_process(args)
 
 
+def phases(campaign, output, threads):
+    """Seconds of planning, running and writing, in this process (imports and kernels already loaded)."""
+    from seisframe.campaign import Progress, run_campaign
+    from seisframe.config import load_campaign
+
+    class Clock(Progress):
+        def planned(self, *args):
+            self.planned_at = time.perf_counter()
+
+        def writing(self, path):
+            self.writing_at = time.perf_counter()
+
+    clock, start = Clock(), time.perf_counter()
+    run_campaign(load_campaign(campaign), output, workers=threads, progress=clock)
+    end = time.perf_counter()
+    return clock.planned_at - start, clock.writing_at - clock.planned_at, end - clock.writing_at
+
+
 def time_opensees(result, n_runs):
     """OpenSeesPy on the first `n_runs` runs of the result's grid (cycling through the records)."""
     import xarray as xr
@@ -111,6 +129,13 @@ def time_opensees(result, n_runs):
             differences.append(np.abs(ours - theirs).max() / np.abs(theirs).max())
         runs = int(np.prod([ds.sizes[k] for k in ("variant", "damping", "scale", "record")]))
     return seconds / n_runs, runs, max(differences)
+
+
+def runs_steps(result):
+    import xarray as xr
+
+    with xr.open_dataset(result) as ds:
+        return ds.status.size * (ds.sizes["time"] - 1)
 
 
 def main():
@@ -139,6 +164,12 @@ def main():
         print(f"ratio OpenSeesPy / seisframe: {peer / one:.1f} (1 thread), {peer / two:.1f} (2 threads); "
               f"second core: {one / two:.2f}x")
         print(f"largest difference of u_x(B) between the codes: {difference:.2e} of its peak")
+        phases(campaign, folder / "p0.nc", 2)  # imports and kernels loaded in this process
+        split = {t: phases(campaign, folder / f"p{t}.nc", t) for t in (1, 2)}
+        for t, (plan, runs, write) in split.items():
+            print(f"  in one process, {t} thread(s): plan {plan:.2f} s, runs {runs:.2f} s "
+                  f"({runs / runs_steps(folder / 'two.nc') * 1e6:.2f} us a step a run), write {write:.2f} s")
+        print(f"  second core on the runs alone: {split[1][1] / split[2][1]:.2f}x")
         if args.memory:
             small = folder / "small.toml"
             small.write_text(campaign_text(pgas, duration=20.0))

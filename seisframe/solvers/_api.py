@@ -7,6 +7,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from .._errors import SeisframeError
+from ..vocabulary import FAILED, STATUSES
 from ._batch import central_difference_batch, explicit_factor, implicit_batch, implicit_factor
 from ._explicit import central_difference_run
 from ._implicit import implicit_run
@@ -18,8 +19,8 @@ from ._system import make_system
 
 __all__ = ["STATUS", "equilibrium", "static_support_forces", "rayleigh_coefficients", "critical_step", "run_many"]
 
-STATUS = ("ok", "diverged", "failed")
-"""The meaning of a kernel's return code."""
+STATUS = STATUSES
+"""The meaning of a kernel's return code (its index)."""
 
 
 def equilibrium(model, formulation, load_steps=10, tolerance=1e-10, max_iterations=30):
@@ -184,7 +185,7 @@ def _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out
     """`linear` runs: the effective matrix factored once, the runs stepped in batches, one batch at a
     time a thread (the kernels release the GIL). Status codes (n_runs,)."""
     n_runs = ground.shape[0]
-    codes = np.full(n_runs, STATUS.index("failed"), dtype=np.int64)
+    codes = np.full(n_runs, STATUS.index(FAILED), dtype=np.int64)
     factor = np.empty_like(system.mass)
     if integrator == "central-difference":
         if not explicit_factor(system, dt, factor):

@@ -11,6 +11,7 @@ import pandas as pd
 
 from .._errors import SeisframeError
 from ..solvers import make_outputs, run_many
+from ..vocabulary import OK
 from ._grid import expand_settings, study_steps
 from ._plot import pareto_front
 from ._scene import prepare_scene
@@ -56,13 +57,13 @@ class Response:
     @property
     def ok(self):
         """Every record's run ended ``ok``."""
-        return bool(np.all(self.status == "ok"))
+        return bool(np.all(self.status == OK))
 
     @property
     def outcome(self):
         """``ok``, or the status of the first run that did not end ok."""
-        bad = [s for s in self.status if s != "ok"]
-        return str(bad[0]) if bad else "ok"
+        bad = [s for s in self.status if s != OK]
+        return str(bad[0]) if bad else OK
 
 
 @dataclass(frozen=True)
