@@ -129,6 +129,7 @@ def test_the_reference_is_converged(study):
     assert change[1] < 0.05 * smallest
 
 
+@pytest.mark.filterwarnings("ignore::seisframe.config.ImplausibleValueWarning")  # the 5 g pulse is on purpose
 def test_linear_and_ancf_agree_at_small_amplitude(study, tmp_path):
     _, result, _ = study
     ancf = rows(result.table, formulation="ancf", integrator="newmark")

@@ -10,6 +10,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from .._errors import SeisframeError
+from ._plausible import implausible_values, warn_implausible
 from ._schema import Campaign
 
 __all__ = ["CampaignFile", "load_campaign", "validate"]
@@ -67,6 +68,8 @@ def _message(error: ValidationError) -> str:
         msg = "unknown key"
     elif first["type"] == "missing":
         msg = "missing"
+    elif first["type"] == "finite_number":
+        msg = f"{first['input']!r} is not a finite number"
     elif first["type"] == "literal_error":
         msg = f"{first['input']!r} is not one of: {first['msg'].split('Input should be ')[-1]}"
     return f"{where}: {msg}" if where else msg
@@ -81,10 +84,12 @@ def validate(raw: dict, source: str = "campaign") -> Campaign:
 
 
 def _set_path(raw: dict, dotted: str, value, source: str) -> None:
+    """Set the value at a dotted path of the raw file: in a table each part is a key (``"2"`` too: TOML
+    keys are strings, so a node or a section may be named ``2``); in an array it is an index from 0."""
     keys = dotted.split(".")
     node = raw
     for i, key in enumerate(keys):
-        index = int(key) if key.isdigit() else key
+        index = int(key) if isinstance(node, list) and key.isdigit() else key
         last = i == len(keys) - 1
         try:
             if last:
@@ -124,7 +129,14 @@ def load_campaign(path) -> CampaignFile:
     Raises
     ------
     SeisframeError
-        When the file is missing, is not TOML, or any key is wrong; the message names it.
+        When the file is missing, is not TOML, or any key is wrong (NaN and infinity included); the
+        message names it.
+
+    Warns
+    -----
+    ImplausibleValueWarning
+        Once per value of the right type outside the range of real frames (E in MPa, coordinates in
+        mm, ζ in percent...: see `seisframe.config._plausible`), naming its key and the likely slip.
     """
     path = Path(path)
     try:
@@ -137,5 +149,11 @@ def load_campaign(path) -> CampaignFile:
         raise SeisframeError(f"{path}: not valid TOML: {error}") from None
     campaign = validate({k: v for k, v in raw.items() if k != "variants"}, str(path))
     keys, values, variants = _expand(raw, str(path))
+    seen = set()
+    for variant in variants:
+        for message in implausible_values(variant):
+            if message not in seen:
+                seen.add(message)
+                warn_implausible(message, path)
     return CampaignFile(path=path.resolve(), text=text, campaign=campaign, variant_keys=keys,
                         variant_values=values, variants=variants)

@@ -15,13 +15,10 @@ Point = tuple[float, float]
 
 
 class _Table(BaseModel):
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    """A table of the campaign file: unknown keys refused, and every float (alone, in a list, a pair or a
+    table of them) finite: NaN and infinity are refused at validation, naming the key."""
 
-
-def _finite(value, what):
-    if not math.isfinite(value):
-        raise ValueError(f"{what} must be finite, got {value}")
-    return value
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, allow_inf_nan=False)
 
 
 class Section(_Table):
@@ -56,20 +53,12 @@ class FrameSpec(_Table):
     loads: dict[str, Point] = {}
     gravity: float = Field(default=9.81, ge=0, allow_inf_nan=False)
 
-    @field_validator("nodes")
-    @classmethod
-    def _finite_nodes(cls, nodes):
-        for name, (x, y) in nodes.items():
-            _finite(x, f"node {name} x")
-            _finite(y, f"node {name} y")
-        return nodes
-
     @field_validator("masses")
     @classmethod
     def _non_negative_masses(cls, masses):
         for name, m in masses.items():
-            if not (math.isfinite(m) and m >= 0):
-                raise ValueError(f"mass at node {name} must be finite and >= 0, got {m}")
+            if not m >= 0:
+                raise ValueError(f"mass at node {name} must be >= 0, got {m}")
         return masses
 
 

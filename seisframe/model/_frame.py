@@ -26,7 +26,16 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from .._errors import SeisframeError
 from ._element import element_bending_stiffness, element_gravity_load, element_mass_matrix
 
-__all__ = ["Model", "build_model"]
+__all__ = ["Model", "build_model", "coordinate_count", "MAX_COORDINATES"]
+
+MAX_COORDINATES = 4000
+"""Most free coordinates a frame may have, n. Every variant is assembled into dense n x n matrices and
+solved for all its modes (`scipy.linalg.eigh`, O(n^3) time, O(n^2) memory), once for its modes and once
+for the critical step of `seisframe check`. Measured on the project's 2-core machine (OpenBLAS, the
+FORMATS.md portal refined): eigh takes 1.1 s at n = 2000, 3.9 s at 3000, 12 s at 4000 (1.2 GB peak
+for assembly and solve), 27 s at 4500, 45-49 s at 5000 and 99 s at 7000 (3.2 GB). At the limit a
+variant costs about 12 s, a `check` about 25 s; the 10 000 elements a member that `elements` allows
+would need ~100 GB a matrix."""
 
 
 @dataclass
@@ -156,11 +165,45 @@ def _check_geometry(frame):
             raise SeisframeError(f"frame.nodes: node {n} belongs to no member")
 
 
+def coordinate_count(frame):
+    """Free coordinates of a frame's mesh, counted without meshing it.
+
+    Every mesh node has a position (2 coordinates) and every slope group a slope (2): one group at a
+    rigid joint, one per member end at a hinge, one at each interior node. A support removes its fixed
+    coordinates: a roller y, a pin x and y, a clamp x, y and each slope's direction.
+
+    Parameters
+    ----------
+    frame : seisframe.config.FrameSpec
+
+    Returns
+    -------
+    int
+        n, the size of the model's matrices (`Model.n_coordinates`).
+    """
+    interior = sum(m.elements - 1 for m in frame.members)
+    ends = {name: 0 for name in frame.nodes}
+    for m in frame.members:
+        ends[m.start] += 1
+        ends[m.end] += 1
+    hinges = set(frame.hinges)
+    groups = {name: (count if name in hinges else 1) for name, count in ends.items()}
+    full = 2 * (len(frame.nodes) + interior) + 2 * (sum(groups.values()) + interior)
+    fixed = sum({"roller": 1, "pinned": 2}.get(kind, 2 + groups[name]) for name, kind in frame.supports.items())
+    return full - fixed
+
+
 class _Mesh:
     """Mesh nodes, slope groups and elements of a frame, before assembly."""
 
     def __init__(self, frame, sections):
         _check_geometry(frame)
+        n = coordinate_count(frame)
+        if n > MAX_COORDINATES:
+            raise SeisframeError(
+                f"frame.members: the mesh has {n} free coordinates ({sum(m.elements for m in frame.members)} "
+                f"elements), above the limit of {MAX_COORDINATES} for the dense assembly and eigen-solve "
+                "(12 s and 1.2 GB at the limit, growing as n^3 and n^2): use fewer elements a member")
         self.names = list(frame.nodes)
         self.xy = [np.array(frame.nodes[n], dtype=float) for n in self.names]
         self.position_dof = {}  # node index -> (dof x, dof y)
@@ -271,7 +314,8 @@ def build_model(frame, sections) -> Model:
     Raises
     ------
     SeisframeError
-        For a zero-length member, two nodes at one position or a node outside every member.
+        For a zero-length member, two nodes at one position, a node outside every member, or a mesh
+        of more than `MAX_COORDINATES` free coordinates (the message gives its count and the limit).
     """
     mesh = _Mesh(frame, sections)
     mass, bending, axial, load, coupled = _assemble(mesh, frame)

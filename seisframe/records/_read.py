@@ -29,7 +29,7 @@ import numpy as np
 
 from seisframe._errors import SeisframeError
 
-__all__ = ["Record", "read_record", "STANDARD_GRAVITY", "UNITS"]
+__all__ = ["Record", "read_record", "STANDARD_GRAVITY", "UNITS", "PLAUSIBLE_PGA", "PLAUSIBLE_MAX_STEP"]
 
 STANDARD_GRAVITY = 9.80665
 """Standard gravity, m/s^2 (the g of records in units of g)."""
@@ -48,6 +48,26 @@ _CANONICAL = {"g": "g", "m/s2": "m/s2", "m/s^2": "m/s2", "gal": "gal", "cm/s2": 
 
 # ObsPy formats whose counts * calib are in m/s^2.
 _CALIBRATED_FORMATS = {"KNET", "KINEMETRICS_EVT"}
+
+PLAUSIBLE_PGA = (0.01, 30.0)
+"""PGA range of real accelerograms, m/s^2: a record outside it is read with an `ImplausibleValueWarning`.
+
+Above 30 m/s^2 (3 g): no horizontal record has exceeded ~2.7 g (K-NET MYG004, Tohoku 2011; the largest
+vertical, 3.9 g at IWTH25, Iwate-Miyagi 2008); a file in gal read as g is x981 too large, in m/s^2
+read as g x9.8. Below 0.01 m/s^2 (1 gal, 0.001 g): a motion of no structural interest, or a file in g
+read as gal (/981) or as m/s^2 in g."""
+
+PLAUSIBLE_MAX_STEP = 0.1
+"""Coarsest plausible record step, s: accelerographs sample at 50-200 Hz (0.005-0.02 s); a larger step
+is read with an `ImplausibleValueWarning` (a time column in ms?)."""
+
+_SLIP_HIGH = {"g": "is the file in gal (cm/s^2) or m/s^2, not g?",
+              "m/s2": "is the file in gal (cm/s^2) or mm/s^2, not m/s^2?",
+              "gal": "is the file in mm/s^2, not gal?"}
+_SLIP_LOW = {"g": "a weak motion, or a file in other units than g?",
+             "m/s2": "a weak motion, or a file in g, not m/s^2?",
+             "gal": "a weak motion, or a file in g or m/s^2, not gal?"}
+
 
 @dataclass(frozen=True, eq=False)
 class Record:
@@ -131,6 +151,12 @@ def read_record(path, *, name=None, units=None, channel=None):
         With one line naming the file (and the line): missing or empty file, non-numeric or
         non-finite sample, NPTS disagreeing with the samples, non-uniform time column, unknown
         units, absent or ambiguous channel, unreadable format.
+
+    Warns
+    -----
+    seisframe.config.ImplausibleValueWarning
+        One line naming the record, when its PGA is outside `PLAUSIBLE_PGA` (0.01-30 m/s^2) or its
+        step above `PLAUSIBLE_MAX_STEP` (0.1 s): likely units that are not the file's.
     """
     path = Path(path)
     if not path.is_file():
@@ -153,7 +179,33 @@ def read_record(path, *, name=None, units=None, channel=None):
         dt, samples, meta = _read_obspy(path, unit, channel)
     meta = {"event": "", "station": "", "component": "", **meta, "source": str(path)}
     acceleration = samples * UNITS[meta["units"]]
-    return Record(name=path.stem if name is None else name, dt=dt, acceleration=acceleration, metadata=meta)
+    record = Record(name=path.stem if name is None else name, dt=dt, acceleration=acceleration, metadata=meta)
+    _check_plausible(record, path)
+    return record
+
+
+def _check_plausible(record, path):
+    """Warn (`ImplausibleValueWarning`, one line naming the record, its value and the likely slip) when
+    the record's PGA is outside `PLAUSIBLE_PGA` or its step above `PLAUSIBLE_MAX_STEP`."""
+    messages = []
+    peak = float(np.abs(record.acceleration).max())
+    units = record.metadata["units"]
+    low, high = PLAUSIBLE_PGA
+    if peak > high:
+        messages.append(f"record {record.name!r}: PGA {peak:.4g} m/s^2 ({peak / STANDARD_GRAVITY:.3g} g) read in "
+                        f"{units} is above {high:g} m/s^2 (3 g), beyond recorded horizontal motions (~2.7 g at most): "
+                        + _SLIP_HIGH[units])
+    elif peak < low:
+        messages.append(f"record {record.name!r}: PGA {peak:.4g} m/s^2 ({peak / STANDARD_GRAVITY:.3g} g) read in "
+                        f"{units} is below {low:g} m/s^2 (1 gal): " + _SLIP_LOW[units])
+    if record.dt > PLAUSIBLE_MAX_STEP:
+        messages.append(f"record {record.name!r}: a step of {record.dt:g} s is coarser than any accelerograph's "
+                        f"(0.005-0.02 s, at most {PLAUSIBLE_MAX_STEP:g} s): a time column in ms?")
+    if messages:
+        from ..config._plausible import warn_implausible  # on use: records stay free of pydantic
+
+        for message in messages:
+            warn_implausible(message, path)
 
 
 def _unit(path, units):
