@@ -19,7 +19,8 @@ from seisframe.solvers import make_outputs, natural_modes, rayleigh_coefficients
 
 STEEL = dict(E=2.05e11, A=5e-3, I=5e-5, rho=7850.0)
 # EA x 100 at the same rho*A (same mass, same bending): suppresses everything axial, so what is left to
-# compare is the frame assembly itself: corners, joints of three members, hinges, lumped masses.
+# compare is the frame assembly itself: corners, joints of three members, hinges, lumped masses
+# (test_frames_match_opensees_with_axial_effects_suppressed).
 BENDING = dict(E=2.05e11, A=0.5, I=5e-5, rho=78.5)
 RECORD = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "data", "records", "peer-classic",
                       "RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
@@ -99,6 +100,19 @@ def test_formats_portal_sway_modes():
 
 
 @pytest.mark.parametrize("name", list(FRAMES))
+def test_frames_match_opensees_with_axial_effects_suppressed(name):
+    """The BENDING section (EA x 100, same mass and EI), 16 elements a member: what is left is the frame
+    assembly itself (corners at any angle, three members at a joint, hinges, lumped masses, supports),
+    and the first six frequencies of both codes agree both ways. Measured at 16 elements: |error| at
+    most 1.3e-6 (wye mode 6; portal 3.3e-7, corner-120 4.7e-7, tee 7.7e-7, hinged portal 2.8e-8),
+    the joint effect of the steel frames being scaled down with r/L. Bound 3e-6: an over-stiff or
+    over-soft assembly (a wrong joint rotation, a lost hinge, a misplaced mass) moves these modes by
+    1e-4 or more."""
+    error = frequency_ratio(name, 16, BENDING, n_modes=6)
+    assert np.all(np.abs(error) < 3e-6), error
+
+
+@pytest.mark.parametrize("name", list(FRAMES))
 def test_steel_frames_are_stiffer_only_through_shared_joint_slopes(name):
     """The real steel section, 16 elements a member, both codes mesh-converged (OpenSees moves < 1.2e-4
     from 8 to 16 elements on these modes; seisframe's bending part is the same Hermite beam).
@@ -108,9 +122,13 @@ def test_steel_frames_are_stiffer_only_through_shared_joint_slopes(name):
     have. By Rayleigh's theorem of constraint it can only raise frequencies; so every seisframe
     frequency is at or above OpenSees' (slack 2e-5: both models converged to ~1e-5), and where no two
     members share a slope (the hinged portal: every member meets the others through a hinge) the two
-    codes agree within 2e-5. Measured size of the joint effect on these frames: up to 0.55 %."""
+    codes agree within 2e-5. Measured size of the joint effect on these frames at 16 elements: at most
+    5.50e-3 (portal mode 4, the mass bouncing on the column), 3.0e-3 on the wye, 2.1e-3 on the tee,
+    5.8e-4 on the 120° corner; bound 6e-3 above. (With the effect suppressed the agreement is two-sided
+    to 3e-6: test_frames_match_opensees_with_axial_effects_suppressed.)"""
     error = frequency_ratio(name, 16, STEEL, n_modes=6)
     assert np.all(error > -2e-5), error
+    assert np.all(error < 6e-3), error
     if name == "hinged-portal":
         assert np.all(np.abs(error) < 2e-5), error
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from seisframe.config import load_campaign
-from seisframe.records import read_record, response_spectrum, time_scale
+from seisframe.records import read_record, time_scale
 
 from campaigns import run_dataset
 
@@ -48,6 +48,18 @@ path = "out.nc"
     return load_campaign(path)
 
 
+def sdof_sa(acceleration, dt, period, zeta=0.05):
+    """Sa = ω² max |u| of u'' + 2ζωu' + ω²u = −a_g from rest, by scipy.signal.lsim (a state-space
+    matrix exponential with the input linear between samples, as the campaign takes it): a reference
+    independent of seisframe's spectrum kernel."""
+    from scipy.signal import lsim
+
+    omega = 2 * np.pi / period
+    t = np.arange(acceleration.size) * dt
+    _, u, _ = lsim(([-1.0], [1.0, 2 * zeta * omega, omega**2]), acceleration, t)
+    return omega**2 * np.abs(u).max()
+
+
 def test_sa_scaling_hits_the_target_at_each_variants_first_period(tmp_path):
     cf = campaign(tmp_path, "sa = [1.0, 3.0]", variants='[variants]\n"frame.masses.B" = [100.0, 400.0]')
     ds = run_dataset(cf)
@@ -56,9 +68,8 @@ def test_sa_scaling_hits_the_target_at_each_variants_first_period(tmp_path):
         period = 1.0 / ds.frequency.values[iv, 0]
         for j, name in enumerate(RECORDS):
             record = read_record(FAR / name)
-            sa = response_spectrum(record.acceleration, record.dt, [period])["sa"][0]
-            achieved = ds.scale_factor.values[iv, :, j] * sa
-            np.testing.assert_allclose(achieved, [1.0, 3.0], rtol=1e-6)
+            achieved = ds.scale_factor.values[iv, :, j] * sdof_sa(record.acceleration, record.dt, period)
+            np.testing.assert_allclose(achieved, [1.0, 3.0], rtol=1e-12)  # the two agree to 3e-15
     # the heavier variant has the longer period, so the factors differ by variant
     assert not np.allclose(ds.scale_factor.values[0], ds.scale_factor.values[1])
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from scipy.integrate import solve_ivp
 
 from seisframe.campaign import prepare_variant
 from seisframe.config import load_campaign
@@ -63,7 +64,8 @@ def test_crane_runs_end_to_end(tmp_path):
 
 
 def test_pendulum_falls_and_swings(tmp_path):
-    """Paper §4.2: a mechanism (one rigid-body mode) released from rest; the corner K falls below O."""
+    """Paper §4.2: a mechanism (one rigid-body mode) released from rest; the corner K falls below O, the
+    pin holds and the stiff L swings as a rigid one would."""
     cf = shortened(ROOT / "configs" / "pendulum.toml", tmp_path, 0.3)
     ds = run_dataset(cf)
     out = write_dataset(ds, tmp_path / "pendulum.nc")
@@ -73,5 +75,25 @@ def test_pendulum_falls_and_swings(tmp_path):
         assert (ds.status.values == "ok").all()
         k = ds.displacement.sel(node="K").isel(variant=0, damping=0)
         assert float(k.sel(axis="y")[-1]) < -0.1  # 0.3 s of free fall about O
-        # the pin holds: O does not move
-        assert float(np.abs(ds.displacement.sel(node="O")).max()) == 0.0
+        t = ds.time.values
+        K, T = (ds.node_position.sel(node=n).values + ds.displacement.sel(node=n).isel(variant=0, damping=0).values
+                for n in ("K", "T"))
+    # the pin holds and the arm O-K does not stretch (EA = 5e4 N against 6e-3 N of weight): K stays
+    # 0.3 m from O (measured to 2.0e-7)
+    assert np.abs(np.hypot(*K.T) / 0.3 - 1).max() < 1e-6
+    # and the frame swings as the rigid L of two uniform 0.3 m arms would (SciPy): the paper's section
+    # is stiff (EI = 0.42 N m^2), so K follows it to 8.6e-5 of the arm and T, beyond the bending
+    # corner, to 5.3e-4 (measured)
+    L, m, g = 0.3, 10.0 * 1e-4 * 0.3, 9.81
+    inertia = m * L**2 / 3 + m * L**2 / 12 + m * (L**2 + (L / 2) ** 2)  # about O
+    centre = np.array([(L / 2 + L) / 2, -L / 4])  # of mass, undeformed
+
+    def swing(_, y):
+        c, s = np.cos(y[0]), np.sin(y[0])
+        return [y[1], -2 * m * g * (c * centre[0] - s * centre[1]) / inertia]
+
+    theta = solve_ivp(swing, (0.0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-12, atol=1e-14).y[0]
+    c, s = np.cos(theta), np.sin(theta)
+    assert theta[-1] < -1.0  # more than a radian of swing
+    np.testing.assert_allclose(K, L * np.stack([c, s], 1), rtol=0, atol=3e-4 * L)
+    np.testing.assert_allclose(T, L * np.stack([c + s, s - c], 1), rtol=0, atol=2e-3 * L)

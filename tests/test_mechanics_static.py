@@ -266,9 +266,10 @@ def test_ancf_matches_linear_for_a_tiny_load():
 def test_axial_tip_load_on_a_cantilever():
     """u = PL/EA: the linear field is exact in any element, whatever the mesh.
 
-    Fails today: a `fixed` support fixes the whole slope vector, its length too, i.e. it clamps the axial
-    strain to 0 at the support, and ∫|r''|² then penalises the axial strain gradient: the bar comes out
-    stiff by r/L (r = √(I/A)), 5 % here, growing with refinement (0.7 % at 1 element, 5 % at 64)."""
+    It guards what a `fixed` support clamps: the slope's direction, not its length. Clamping the whole
+    slope vector, its length too, would hold the axial strain to 0 at the support, and ∫|r''|² would
+    then penalise the axial strain gradient: the bar would come out stiff by r/L (r = √(I/A)), 5 % here,
+    growing with refinement (0.7 % at 1 element, 5 % at 64)."""
     P = 1.0e4
     for elements in (1, 4, 16):
         model = cantilever(elements, (P, 0.0))

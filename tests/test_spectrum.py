@@ -163,9 +163,12 @@ def test_spectrum_errors(el_centro):
 
 @pytest.mark.parametrize("period, target", [(0.2, 4.0), (1.0, 9.81), (2.5, 0.5)])
 def test_factor_to_sa_hits_target(el_centro, period, target):
+    """The scaled record's Sa(T, 5 %), by the naive Nigam-Jennings recurrence (closed-form coefficients,
+    not the kernel's), is the target: to the 1e-11 at which the two recurrences agree."""
     factor = factor_to_sa(el_centro, target, period)
-    sa = response_spectrum(scale(el_centro, factor).acceleration, el_centro.dt, period)["sa"][0]
-    assert sa == pytest.approx(target, rel=1e-12)
+    omega = 2 * math.pi / period
+    sa = omega**2 * naive_peak_displacement(scale(el_centro, factor).acceleration, el_centro.dt, omega, 0.05)
+    assert sa == pytest.approx(target, rel=1e-11)
     with pytest.raises(SeisframeError, match="is 0"):
         factor_to_sa(Record("zero", 0.01, np.zeros(20)), target, period)
 
