@@ -5,7 +5,7 @@ from pathlib import Path
 
 from ._errors import SeisframeError
 
-__all__ = ["write_atomically"]
+__all__ = ["write_atomically", "commit_file"]
 
 
 def _umask():
@@ -42,9 +42,15 @@ def write_atomically(path, write, what="file"):
         raise SeisframeError(f"{path}: cannot write the {what} ({error.strerror})") from None
     try:
         write(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a result is an ordinary file
-        os.replace(tmp, path)
+        commit_file(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
     return path
+
+
+def commit_file(temporary, path):
+    """Rename a finished temporary file over `path` (same file system), with the usual permissions."""
+    os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; a result is an ordinary file
+    os.replace(temporary, path)
+    return Path(path)

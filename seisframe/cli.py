@@ -257,8 +257,24 @@ def study(
                    f"peak error {row['error_peak_displacement']:.2g}")
 
 
+def _one_line_warnings(show):
+    """`warnings.showwarning` that prints seisframe's warnings (an implausible value) as one line,
+    ``seisframe: warning: FILE: ...``, and hands every other warning to `show`."""
+    def shown(message, category, filename, lineno, file=None, line=None):
+        from .config import ImplausibleValueWarning
+
+        if issubclass(category, ImplausibleValueWarning):
+            print(f"seisframe: warning: {filename}: {message}", file=file or sys.stderr)
+        else:
+            show(message, category, filename, lineno, file, line)
+    return shown
+
+
 def main():
     """Entry point of the console script."""
+    import warnings
+
+    warnings.showwarning = _one_line_warnings(warnings.showwarning)
     app()
 
 

@@ -303,7 +303,8 @@ def test_the_user_sees_one_warning_line_and_the_run_goes_on(tmp_path):
     assert done.returncode == 0, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1, done.stderr
-    assert "ImplausibleValueWarning: sections.steel.E = 2.05e+05 Pa" in lines[0] and "MPa" in lines[0]
+    assert lines[0].startswith("seisframe: warning: ") and "MPa" in lines[0]
+    assert ": sections.steel.E = 2.05e+05 Pa" in lines[0]
     first = float(done.stdout.split("frequencies (Hz): ")[1].split()[0])
     assert first < 0.2  # what the slip does to this portal (10.96 Hz at the right E)
 
@@ -315,7 +316,7 @@ def test_a_record_in_gal_declared_g_is_one_warning_line(tmp_path):
     assert done.returncode == 0, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1, done.stderr
-    assert "ImplausibleValueWarning: record 'elcentro': PGA 2700 m/s^2 (275 g)" in lines[0], lines[0]
+    assert lines[0].startswith("seisframe: warning: ") and ": record 'elcentro': PGA 2700 m/s^2 (275 g)" in lines[0], lines[0]
     assert "gal (cm/s^2)" in lines[0]
     with pytest.raises(SeisframeError):  # and an error stays an error
         read_record(record)

@@ -18,7 +18,7 @@ from ..store import ModalResult, RunStore, StaticResult, read_finished
 from ..vocabulary import STATUSES
 from ._batch import run_batch
 from ._plan import DynamicPlan, frame_info, plan_dynamic, same_nodes
-from ._schedule import execute, local_workers
+from ._schedule import execute, interrupts_at_safe_points, local_workers
 from ._variants import at_nodes, mode_shapes, prepare_variant, static_reaction
 
 __all__ = ["run_campaign", "CampaignReport", "Progress", "output_path"]
@@ -155,14 +155,6 @@ class _Outcome:
         return {str(v): int(c) for v, c in zip(values, counts) if v in STATUSES}
 
 
-def _histories(plan: DynamicPlan, finished):
-    """Each grid position's histories, read one stored run at a time."""
-    for run, _, _, histories in read_finished(finished, plan.quantities, True):
-        key = run.key
-        for at in plan.positions[key]:
-            yield at, histories
-
-
 def _compile(plan: DynamicPlan, progress):
     """Compile (or load) the kernels on a two-step run, before the batches start."""
     progress.compiling()
@@ -175,31 +167,43 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
     wanted = set(plan.positions)
     with RunStore(target) as finished_runs:
         found, discarded = finished_runs.finished(wanted)
-        for run, status, peaks, _ in read_finished(list(found.values()), plan.quantities, False):
-            outcome.place(run.key, status, peaks)
         todo = [k for k in plan.positions if k not in found]
         progress.planned(len(wanted), len(found), discarded)
-        done = len(found)
+        result = plan.result(outcome.status, outcome.peaks)  # status and peaks are filled in place
+        out = store.ResultFile(result, target, finished_runs.folder / "result.nc.tmp")
 
-        def keep(result):
-            nonlocal done
-            finished_runs.save(result.name, result.keys, result.status, result.peaks, result.histories)
-            for row, key in enumerate(result.keys):
-                outcome.place(key, result.status[row], {q: v[row] for q, v in result.peaks.items()})
-            done += len(result.keys)
-            progress.advance(len(result.keys), result.status)
+        def place(key, status, peaks, histories):
+            outcome.place(key, status, peaks)
+            if histories:
+                for at in plan.positions[key]:
+                    out.write(at, histories)
+
+        def keep(batch):
+            finished_runs.save(batch.name, batch.keys, batch.status, batch.peaks, batch.histories)
+            for row, key in enumerate(batch.keys):
+                place(key, batch.status[row], {q: v[row] for q, v in batch.peaks.items()},
+                      {q: v[row] for q, v in batch.histories.items()})
+            progress.advance(len(batch.keys), batch.status)
 
         try:
             if todo:
-                _compile(plan, progress)
-                size = batch_size or plan.batch_size(_workers(workers, scheduler), len(todo))
-                execute(plan.tasks(todo, size), keep, workers=workers, scheduler=scheduler)
-            progress.writing(target)
-            finished = finished_runs.finished(wanted)[0] if plan.histories else {}
-            store.write_dynamic(plan.result(outcome.status, outcome.peaks), target,
-                                _histories(plan, list(finished.values())))
+                _compile(plan, progress)  # Ctrl-C as usual: no file is written meanwhile
+            with interrupts_at_safe_points() as check:
+                for run, status, peaks, histories in read_finished(list(found.values()), plan.quantities,
+                                                                   plan.histories):
+                    check()
+                    place(run.key, status, peaks, histories)
+                if todo:
+                    size = batch_size or plan.batch_size(_workers(workers, scheduler), len(todo))
+                    execute(plan.tasks(todo, size), keep, workers=workers, scheduler=scheduler, check=check)
+                check()
+                progress.writing(target)
+                out.commit()
         except KeyboardInterrupt:  # what is finished stays in the folder; the result is untouched
-            raise CampaignInterrupted(done, len(wanted), finished_runs.folder) from None
+            raise CampaignInterrupted(len(finished_runs.finished(wanted)[0]), len(wanted),
+                                      finished_runs.folder) from None
+        finally:
+            out.close()
         finished_runs.finish()
     return CampaignReport(target, "dynamic", runs=int(np.prod(plan.shape)), computed=len(todo), kept=len(found),
                           discarded=discarded, statuses=outcome.counts())

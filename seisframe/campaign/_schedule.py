@@ -7,14 +7,46 @@ by the campaign.
 """
 from __future__ import annotations
 
+import contextlib
 import itertools
 import os
+import signal
+import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
 from .._errors import SeisframeError
 from ._batch import run_batch
 
-__all__ = ["execute", "local_workers", "dask_client"]
+__all__ = ["execute", "local_workers", "dask_client", "interrupts_at_safe_points"]
+
+POLL = 0.1
+"""s between two looks at the workers and at Ctrl-C."""
+
+
+@contextlib.contextmanager
+def interrupts_at_safe_points():
+    """Ctrl-C only sets a flag; the `check` this yields raises KeyboardInterrupt where stopping is safe.
+
+    Python raises KeyboardInterrupt wherever the main thread happens to be, and netCDF4's Cython code
+    (`_ensure_nc_success`) swallows it: a Ctrl-C that falls on a write is lost and the campaign runs on
+    (seen one time in twenty). So the handler only records it, and the campaign looks between batches,
+    every `POLL` seconds at most. Outside the main thread (where no handler can be set) `check` never raises.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield lambda: None
+        return
+    asked = threading.Event()
+
+    def check():
+        if asked.is_set():
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, lambda *_: asked.set())
+    try:
+        yield check
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def local_workers(workers=None) -> int:
@@ -22,7 +54,7 @@ def local_workers(workers=None) -> int:
     return max(1, int(workers or os.cpu_count() or 1))
 
 
-def execute(tasks, on_result, *, workers=None, scheduler=None):
+def execute(tasks, on_result, *, workers=None, scheduler=None, check=lambda: None):
     """Run every batch of `tasks`, handing each `BatchResult` to `on_result` as it comes.
 
     Parameters
@@ -35,13 +67,15 @@ def execute(tasks, on_result, *, workers=None, scheduler=None):
         Local threads (default: the machine's cores).
     scheduler : distributed.Client, optional
         Send the batches to this Dask cluster instead.
+    check : callable, optional
+        Called between batches and every `POLL` seconds; raises KeyboardInterrupt to stop.
     """
     if scheduler is not None:
-        return _execute_dask(tasks, on_result, scheduler)
-    return _execute_local(tasks, on_result, local_workers(workers))
+        return _execute_dask(tasks, on_result, scheduler, check)
+    return _execute_local(tasks, on_result, local_workers(workers), check)
 
 
-def _execute_local(tasks, on_result, workers):
+def _execute_local(tasks, on_result, workers, check):
     tasks = iter(tasks)  # a pool even for one worker: the caller's thread stays free to take Ctrl-C
     pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="seisframe")
     pending = set()
@@ -49,7 +83,8 @@ def _execute_local(tasks, on_result, workers):
         for task in itertools.islice(tasks, workers + 1):
             pending.add(pool.submit(run_batch, task))
         while pending:
-            done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+            done, pending = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
+            check()
             for future in done:
                 on_result(future.result())
                 for task in itertools.islice(tasks, 1):
@@ -58,7 +93,7 @@ def _execute_local(tasks, on_result, workers):
         pool.shutdown(wait=not pending, cancel_futures=True)
 
 
-def _execute_dask(tasks, on_result, client):
+def _execute_dask(tasks, on_result, client, check):
     from distributed import as_completed
 
     n_workers = max(1, len(client.scheduler_info().get("workers", {})))
@@ -66,11 +101,16 @@ def _execute_dask(tasks, on_result, client):
     futures = [client.submit(run_batch, task, pure=False) for task in itertools.islice(tasks, n_workers + 1)]
     flow = as_completed(futures)
     try:
-        for future in flow:
-            on_result(future.result())
-            future.release()
-            for task in itertools.islice(tasks, 1):
-                flow.add(client.submit(run_batch, task, pure=False))
+        while not flow.is_empty():
+            check()
+            if not flow.has_ready():
+                time.sleep(POLL)
+                continue
+            for future in flow.next_batch(block=False):
+                on_result(future.result())
+                future.release()
+                for task in itertools.islice(tasks, 1):
+                    flow.add(client.submit(run_batch, task, pure=False))
     except BaseException:
         client.cancel(list(flow.futures) if hasattr(flow, "futures") else futures)
         raise

@@ -11,7 +11,7 @@ from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, RecordInf
 
 _LAZY = {
     "build_dataset": "._dataset", "dynamic_dataset": "._dataset", "write_dataset": "._dataset",
-    "write_dynamic": "._dataset", "open_result": "._dataset", "provenance": "._dataset",
+    "ResultFile": "._dataset", "open_result": "._dataset", "provenance": "._dataset",
     "Summary": "._summary", "summarize": "._summary",
 }
 

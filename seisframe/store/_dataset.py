@@ -1,9 +1,10 @@
 """The result dataset of FORMATS.md, built from the campaign's typed results and written atomically.
 
 Static and modal results are small and built whole in memory (`build_dataset`). A dynamic result is
-written in two passes into one temporary file (`write_dynamic`): xarray writes everything without a
-time axis, then netCDF4 streams each run's histories into its own chunk, so the campaign's
-histories are never held in memory at once; the file is renamed over the target when complete.
+written into one temporary file as the campaign runs (`ResultFile`): netCDF4 puts each run's
+histories into its own chunk as soon as the run is done, so the campaign's histories are never held
+in memory at once, then xarray adds everything without a time axis; the file is renamed over the
+target when complete.
 """
 from __future__ import annotations
 
@@ -14,12 +15,12 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
-from .._atomic import write_atomically
+from .._atomic import commit_file, write_atomically
 from .._errors import SeisframeError
 from ..vocabulary import MEASURES, QUANTITIES, RUN_DIMS, attributes, peak_name
 from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, StaticResult
 
-__all__ = ["build_dataset", "dynamic_dataset", "write_dataset", "write_dynamic", "open_result", "provenance"]
+__all__ = ["build_dataset", "dynamic_dataset", "write_dataset", "ResultFile", "open_result", "provenance"]
 
 
 def provenance() -> dict:
@@ -193,47 +194,67 @@ def _time_variable(nc, name, dims, chunks):
     return var
 
 
-def _stream_histories(tmp, result: DynamicResult, runs):
-    """Add the ground motion and every run's histories to the file xarray wrote."""
-    import netCDF4
-
-    run = _run_dims(result)
-    n_time = result.n_time
-    with netCDF4.Dataset(tmp, "a") as nc:
-        if result.records:
-            ground = _time_variable(nc, "ground_acceleration", ("scale", "record", "time"), (1, 1, n_time))
-            unit = result.unit_ground[:, :: result.every]
-            for i in range(len(result.scale_values)):
-                ground[i] = result.scale_factor[0, i][:, None] * unit
-        variables = {}
-        for q in result.quantities:
-            where = QUANTITIES[q].where
-            variables[q] = _time_variable(nc, q, (*run, "time", where, "axis"),
-                                          (1,) * len(run) + (n_time, result.width(q), 2))
-        for index, histories in runs:
-            at = index if result.records else index[:2]
-            for q, data in histories.items():
-                variables[q][at] = data
-
-
-def write_dynamic(result: DynamicResult, path, runs=()) -> Path:
-    """Write a dynamic result atomically, its histories streamed from `runs`.
+class ResultFile:
+    """A dynamic result file written as the campaign runs: each run's histories go into their own
+    chunks the moment they are known, everything without a time axis is added by xarray at the end,
+    and the file is renamed over the target only then (`commit`).
 
     Parameters
     ----------
     result : DynamicResult
-    path : path
-        The result file (netCDF4).
-    runs : iterable of (tuple, dict)
-        ``((variant, damping, scale, record), {quantity: ndarray (time, node or support, 2)})`` for each
-        run, read one at a time (ignored when the result keeps no histories).
+        The result; its `status` and `peaks` arrays may still be filled in place until `commit`.
+    target : path
+        The result file.
+    temporary : path
+        Where the file is written until then (on the target's file system).
     """
-    def write(tmp):
-        dynamic_dataset(result).to_netcdf(tmp, engine="netcdf4")
-        if result.histories:
-            _stream_histories(tmp, result, runs)
 
-    return write_atomically(path, write, "result")
+    def __init__(self, result: DynamicResult, target, temporary):
+        self.result, self.target, self.temporary = result, Path(target), Path(temporary)
+        self._nc, self._variables = None, {}
+        if result.histories:
+            import netCDF4
+
+            self._nc = netCDF4.Dataset(self.temporary, "w")
+            self._create()
+
+    def _create(self):
+        result, nc = self.result, self._nc
+        run = _run_dims(result)
+        sizes = dict(zip(RUN_DIMS, (result.n_variants, len(result.damping_values), len(result.scale_values),
+                                    len(result.records))))
+        for name in run:
+            nc.createDimension(name, sizes[name])
+        for name, size in (("time", result.n_time), ("node", len(result.frame.nodes)),
+                           ("support", len(result.frame.layout.supports)), ("axis", 2)):
+            nc.createDimension(name, size)
+        if result.records:
+            ground = _time_variable(nc, "ground_acceleration", ("scale", "record", "time"), (1, 1, result.n_time))
+            unit = result.unit_ground[:, :: result.every]
+            for i in range(len(result.scale_values)):
+                ground[i] = result.scale_factor[0, i][:, None] * unit
+        for q in result.quantities:
+            self._variables[q] = _time_variable(nc, q, (*run, "time", QUANTITIES[q].where, "axis"),
+                                                (1,) * len(run) + (result.n_time, result.width(q), 2))
+
+    def write(self, index, histories):
+        """The histories of the run at `index` (variant, damping, scale, record): {quantity: (time, width, 2)}."""
+        at = tuple(index) if self.result.records else tuple(index[:2])
+        for q, data in histories.items():
+            self._variables[q][at] = data
+
+    def commit(self) -> Path:
+        """Add everything without a time axis, then rename the file over the target."""
+        self.close()
+        dynamic_dataset(self.result).to_netcdf(self.temporary, mode="a" if self.result.histories else "w",
+                                               engine="netcdf4")
+        return commit_file(self.temporary, self.target)
+
+    def close(self):
+        """Close the file (left unrenamed)."""
+        if self._nc is not None:
+            self._nc.close()
+            self._nc = None
 
 
 def write_dataset(ds: xr.Dataset, path) -> Path:

@@ -199,6 +199,11 @@ class DynamicResult:
     periods: np.ndarray | None = None
 
     @property
+    def n_variants(self) -> int:
+        """Variants (the rows of the frequency table)."""
+        return self.frame.frequency.shape[0]
+
+    @property
     def n_time(self) -> int:
         """Stored samples of a history."""
         return self.n_steps // self.every + 1
