@@ -166,9 +166,9 @@ def main():
         print(f"largest difference of u_x(B) between the codes: {difference:.2e} of its peak")
         phases(campaign, folder / "p0.nc", 2)  # imports and kernels loaded in this process
         split = {t: phases(campaign, folder / f"p{t}.nc", t) for t in (1, 2)}
-        for t, (plan, runs, write) in split.items():
-            print(f"  in one process, {t} thread(s): plan {plan:.2f} s, runs {runs:.2f} s "
-                  f"({runs / runs_steps(folder / 'two.nc') * 1e6:.2f} us a step a run), write {write:.2f} s")
+        for t, (planning, running, writing) in split.items():
+            print(f"  in one process, {t} thread(s): plan {planning:.2f} s, runs {running:.2f} s "
+                  f"({running / runs_steps(folder / 'two.nc') * 1e6:.2f} us a step a run), write {writing:.2f} s")
         print(f"  second core on the runs alone: {split[1][1] / split[2][1]:.2f}x")
         if args.memory:
             small = folder / "small.toml"

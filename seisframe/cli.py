@@ -275,7 +275,29 @@ def main():
     import warnings
 
     warnings.showwarning = _one_line_warnings(warnings.showwarning)
-    app()
+    try:
+        app()
+    except SystemExit as done:
+        code = done.code
+    else:
+        code = 0
+    _leave(code)
+
+
+def _leave(code):
+    """End the process without the interpreter's teardown (numba's and LLVM's, ~0.5 s after a run):
+    every file seisframe writes is complete and closed by now; only the standard streams are flushed."""
+    import os
+
+    if isinstance(code, str):
+        print(code, file=sys.stderr)
+        code = 1
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (BrokenPipeError, ValueError):  # a reader that left (`| head`), or a closed stream
+            pass
+    os._exit(code or 0)
 
 
 if __name__ == "__main__":
