@@ -247,13 +247,20 @@ def test_errors_before_running_are_one_line(tmp_path):
     assert not (tmp_path / "out.nc.partial").exists()
 
 
-def test_progress_is_told_in_runs_and_quiet_is_silent(tmp_path):
+def test_progress_is_told_in_runs_and_quiet_is_silent(tmp_path, monkeypatch):
+    import seisframe.campaign._run as runner
+
     cf = portal(tmp_path)
+    monkeypatch.setattr(runner, "COMPILING_AFTER", 0.0)  # as if the kernels had to compile
+    compiling = run_cli("run", cf.path, "-o", tmp_path / "c.nc")
+    assert compiling.stderr.splitlines()[1].startswith("compiling the kernels")
+    monkeypatch.undo()
     result = run_cli("run", cf.path, "-o", tmp_path / "a.nc")
     assert result.exit_code == 0
     said = result.stderr.splitlines()
-    assert said[0] == "16 runs" and said[1].startswith("compiling the kernels")
-    assert "16/16 runs" in result.stderr  # not a terminal: log lines, the last one at the end
+    assert said[0] == "16 runs"  # then "compiling the kernels..." if that takes over half a second
+    assert said[-2].startswith("16/16 runs (")  # not a terminal: a log line every few seconds and the last
+    assert said[-1] == f"writing {tmp_path / 'a.nc'}"
     quiet = run_cli("run", cf.path, "-o", tmp_path / "b.nc", "--quiet")
     assert quiet.exit_code == 0 and quiet.stderr == ""
     again = run_cli("run", cf.path, "-o", tmp_path / "a.nc")

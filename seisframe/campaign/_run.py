@@ -7,6 +7,7 @@ assembled from there, streamed, and written atomically.
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -31,7 +32,7 @@ class Progress:
         """`total` distinct runs, `kept` of them already finished, `discarded` stored runs no longer wanted."""
 
     def compiling(self):
-        """The kernels are being compiled (or loaded from the cache)."""
+        """The kernels are being compiled (the warm-up has taken over half a second)."""
 
     def advance(self, runs: int, status):
         """`runs` more runs finished; `status` their statuses."""
@@ -155,11 +156,19 @@ class _Outcome:
         return {str(v): int(c) for v, c in zip(values, counts) if v in STATUSES}
 
 
+COMPILING_AFTER = 0.5
+"""s: a warm-up longer than this is compiling (loading from the disk cache takes ~0.1 s): say so."""
+
+
 def _compile(plan: DynamicPlan, progress):
     """Compile (or load) the kernels on a two-step run, before the batches start."""
-    progress.compiling()
     task = next(plan.tasks(list(plan.positions)[:1], 1))
-    run_batch(type(task)(**{**task.__dict__, "ground": task.ground[:, :3]}))
+    tell = threading.Timer(COMPILING_AFTER, progress.compiling)
+    tell.start()
+    try:
+        run_batch(type(task)(**{**task.__dict__, "ground": task.ground[:, :3]}))
+    finally:
+        tell.cancel()
 
 
 def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_size):
