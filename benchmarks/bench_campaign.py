@@ -6,7 +6,7 @@ The campaign: the steel portal of FORMATS.md (12 elements, gravity off so both c
 `linear`, Newmark, dt = 0.01 s, over the 44 FEMA P695 far-field components at `--pgas` PGAs and
 2 damping ratios (440 runs of up to 10 600 steps with the defaults). seisframe is timed as whole
 `seisframe run` processes (imports, the kernels loaded from the disk cache, records, every run,
-the netCDF file), after one warm-up process that fills the cache, on 1 thread and on 2. OpenSeesPy
+the netCDF file), after one warm-up process that fills the cache, on 1 core (taskset) and on 2. OpenSeesPy
 (elasticBeamColumn, consistent mass, Newmark, the same Rayleigh α and β, the very ground motion
 seisframe applied, read back from its result) runs `--peer-runs` of the same runs one after another
 (model built, analysed, nodal displacement read each step); its time per run is scaled to the
@@ -70,20 +70,26 @@ histories = {"true" if histories else "false"}
 """
 
 
-def run_process(args, env=None):
-    """Wall time (s) and peak resident memory (MiB) of one whole process."""
-    start = time.perf_counter()
-    child = subprocess.Popen(args, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(child.pid, 0)
-    seconds = time.perf_counter() - start
-    if status != 0:
-        raise SystemExit(f"{' '.join(map(str, args))} failed: {child.stderr.read().decode()}")
-    return seconds, usage.ru_maxrss / 1024
+def run_process(args):
+    """Wall time (s) and peak resident memory (MiB) of one whole process.
+
+    The memory is GNU time's (``/usr/bin/time -f %M``): the rusage of a child forked from this
+    process would count this process's own pages, copied at the fork, as the child's."""
+    with tempfile.NamedTemporaryFile("r") as report:
+        start = time.perf_counter()
+        done = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", report.name, *map(str, args)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        seconds = time.perf_counter() - start
+        if done.returncode != 0:
+            raise SystemExit(f"{' '.join(map(str, args))} failed: {done.stderr}")
+        return seconds, int(report.read().split()[-1]) / 1024
 
 
 def seisframe_run(campaign, output, threads):
+    """A whole `seisframe run` on `threads` threads and as many cores (taskset pins one core: a second
+    thread of the process, the one that writes, would otherwise take the other)."""
     args = [sys.executable, "-m", "seisframe", "run", str(campaign), "-o", str(output), "-q", "--threads", str(threads)]
-    return run_process(args)
+    return run_process(["taskset", "-c", "0", *args] if threads == 1 else args)
 
 
 def phases(campaign, output, threads):
@@ -98,9 +104,14 @@ def phases(campaign, output, threads):
         def writing(self, path):
             self.writing_at = time.perf_counter()
 
-    clock, start = Clock(), time.perf_counter()
-    run_campaign(load_campaign(campaign), output, workers=threads, progress=clock)
-    end = time.perf_counter()
+    cores = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, sorted(cores)[:threads])  # as many cores as threads
+    try:
+        clock, start = Clock(), time.perf_counter()
+        run_campaign(load_campaign(campaign), output, workers=threads, progress=clock)
+        end = time.perf_counter()
+    finally:
+        os.sched_setaffinity(0, cores)
     return clock.planned_at - start, clock.writing_at - clock.planned_at, end - clock.writing_at
 
 
@@ -157,17 +168,17 @@ def main():
         size = (folder / "two.nc").stat().st_size / 2**20
         print(f"campaign: {runs} runs, FORMATS.md portal (12 elements), linear Newmark, dt 0.01 s; result {size:.0f} MiB")
         print(f"seisframe run, first process (fills the cache)     {warm:7.1f} s")
-        print(f"seisframe run, 1 thread                            {one:7.1f} s  (peak memory {rss_one:.0f} MiB)")
-        print(f"seisframe run, 2 threads                           {two:7.1f} s  (peak memory {rss_two:.0f} MiB)")
+        print(f"seisframe run, 1 core                              {one:7.1f} s  (peak memory {rss_one:.0f} MiB)")
+        print(f"seisframe run, 2 cores                             {two:7.1f} s  (peak memory {rss_two:.0f} MiB)")
         print(f"OpenSeesPy, {args.peer_runs} of the runs one after another: {per_run * 1e3:.0f} ms a run, "
               f"{peer:.0f} s for the {runs}")
-        print(f"ratio OpenSeesPy / seisframe: {peer / one:.1f} (1 thread), {peer / two:.1f} (2 threads); "
+        print(f"ratio OpenSeesPy / seisframe: {peer / one:.1f} (1 core), {peer / two:.1f} (2 cores); "
               f"second core: {one / two:.2f}x")
         print(f"largest difference of u_x(B) between the codes: {difference:.2e} of its peak")
         phases(campaign, folder / "p0.nc", 2)  # imports and kernels loaded in this process
         split = {t: phases(campaign, folder / f"p{t}.nc", t) for t in (1, 2)}
         for t, (planning, running, writing) in split.items():
-            print(f"  in one process, {t} thread(s): plan {planning:.2f} s, runs {running:.2f} s "
+            print(f"  in one process, {t} core(s): plan {planning:.2f} s, runs {running:.2f} s "
                   f"({running / runs_steps(folder / 'two.nc') * 1e6:.2f} us a step a run), write {writing:.2f} s")
         print(f"  second core on the runs alone: {split[1][1] / split[2][1]:.2f}x")
         if args.memory:

@@ -29,7 +29,7 @@ from ._variants import at_nodes, check_explicit, damping_table, frequencies, mes
 
 __all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "BATCH_BYTES", "MAX_BATCH"]
 
-MAX_BATCH = 128
+MAX_BATCH = 64
 """Most runs in one batch."""
 BATCH_BYTES = 32 * 2**20
 """Most bytes of histories one batch holds."""
