@@ -96,6 +96,7 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "static_displacement": ("m", "static displacement under gravity and loads"),
     "rayleigh_alpha": ("1/s", "mass-proportional Rayleigh coefficient"),
     "rayleigh_beta": ("s", "bending-stiffness-proportional Rayleigh coefficient"),
+    "damping_ratio": ("1", "damping ratio achieved at the mode, (alpha + beta phi'K_b phi) / (2 omega)"),
     "initial_displacement": ("m", "initial displacement (static equilibrium or 0)"),
     "critical_step": ("s", "critical central-difference step"),
     "scale_factor": ("1", "factor applied to the record"),

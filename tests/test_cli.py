@@ -68,9 +68,9 @@ def test_run_writes_the_dataset_of_formats(tmp_path):
         # the stiffer variant has the higher first frequency, and the damping ratio is 2 % at mode 1
         f = ds.frequency.values
         assert f[1, 0] > f[0, 0]
-        w1 = 2 * np.pi * f[0, 0]
-        alpha, beta = ds.rayleigh_alpha.values[0, 0], ds.rayleigh_beta.values[0, 0]
-        assert alpha / (2 * w1) + beta * w1 / 2 == pytest.approx(0.02, rel=1e-9)
+        # (the fit and the ratios against a free decay and the damped eigenvalues: tests/test_damping.py)
+        np.testing.assert_allclose(ds.damping_ratio.values[:, 0, :2], 0.02, rtol=1e-3)
+        assert ds.damping_ratio.attrs["units"] == "1"
         assert "campaign" in ds.attrs and ds.attrs["formulation"] == "ancf"
 
 

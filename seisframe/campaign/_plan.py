@@ -25,7 +25,8 @@ from ..vocabulary import FAILED
 from ._batch import BatchTask
 from ._inputs import (DEFAULT_SPECTRUM_PERIODS, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
-from ._variants import at_nodes, check_explicit, damping_table, frequencies, mesh_layout, output_nodes, prepare_variant
+from ._variants import (at_nodes, check_explicit, damping_ratios, damping_table, frequencies, mesh_layout, output_nodes,
+                        prepare_variant)
 
 __all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "BATCH_BYTES", "MAX_BATCH"]
 
@@ -92,6 +93,8 @@ class DynamicPlan:
     damping_values : list
     critical_step : ndarray (variant,)
     keys : ndarray (variant, damping, scale, record) of str
+    damping_ratio : ndarray (variant, damping, mode)
+        ζ achieved at the first modes (NaN for rigid ones).
     """
 
     campaign_file: object
@@ -106,6 +109,7 @@ class DynamicPlan:
     damping_values: list
     critical_step: np.ndarray
     keys: np.ndarray
+    damping_ratio: np.ndarray
 
     @property
     def campaign(self):
@@ -184,7 +188,7 @@ class DynamicPlan:
             damping_kind="zeta" if (c.damping and c.damping.zeta) else "explicit", scale_kind=c.scale.kind,
             scale_values=list(c.scale.values), scale_factor=self.factors,
             rayleigh_alpha=self.rayleigh[..., 0], rayleigh_beta=self.rayleigh[..., 1],
-            critical_step=self.critical_step,
+            critical_step=self.critical_step, damping_ratio=self.damping_ratio,
             initial=np.array([at_nodes(v.model, self.nodes, v.initial) for v in self.variants]),
             processing=processing_note(c.processing, c.scale.time), run_key=self.keys, status=status, peaks=peaks,
             unit_ground=self.unit if self.records else None)
@@ -264,4 +268,6 @@ def plan_dynamic(campaign_file, force=False) -> DynamicPlan:
     keys = _run_keys(campaign_file, (dt, n_steps, factors, rayleigh, nodes))
     return DynamicPlan(campaign_file=campaign_file, variants=variants, nodes=nodes, records=records, dt=dt,
                        n_steps=n_steps, unit=unit, factors=factors, rayleigh=rayleigh, damping_values=tables[0][1],
-                       critical_step=limits, keys=keys)
+                       critical_step=limits, keys=keys,
+                       damping_ratio=np.array([damping_ratios(v, pairs, c.analysis.modes)
+                                               for v, (pairs, _) in zip(variants, tables)]))

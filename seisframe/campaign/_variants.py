@@ -7,11 +7,11 @@ import numpy as np
 
 from .._errors import SeisframeError
 from ..model import build_model
-from ..solvers import (critical_step, equilibrium, natural_modes, rayleigh_coefficients, static_support_forces,
-                       tangent_stiffness)
+from ..solvers import (critical_step, equilibrium, modal_damping_ratios, natural_modes, rayleigh_coefficients,
+                       static_support_forces, tangent_stiffness)
 from ..store import MeshLayout
 
-__all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "mode_shapes", "frequencies",
+__all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "damping_ratios", "mode_shapes", "frequencies",
            "check_explicit", "at_nodes", "static_reaction", "mesh_layout"]
 
 
@@ -30,6 +30,9 @@ class Variant:
         Mass-normalised mode shapes.
     rigid : int
         Number of rigid-body modes.
+    bending : ndarray (k, k)
+        ``ΦᵀK_bΦ`` on the first k modes (those the damping fit and the result use, 2 x as many as
+        the result keeps, for the coupling of the damped modes), 1/s²; κᵢ on its diagonal.
     """
 
     model: object
@@ -37,6 +40,7 @@ class Variant:
     omega: np.ndarray
     shapes: np.ndarray
     rigid: int
+    bending: np.ndarray
 
     @property
     def flexible_omega(self):
@@ -68,7 +72,11 @@ def prepare_variant(campaign, initial=None) -> Variant:
     else:
         u0 = np.zeros(model.n_coordinates)
     omega, shapes, rigid = natural_modes(model.mass_matrix, tangent_stiffness(model, a.formulation, u0))
-    return Variant(model, u0, omega, shapes, rigid)
+    d = campaign.damping
+    kept = min(len(omega), rigid + max(2 * a.modes, max(d.modes) if d is not None else 0))
+    first = shapes[:, :kept]
+    bending = first.T @ model.bending_stiffness @ first
+    return Variant(model, u0, omega, shapes, rigid, bending)
 
 
 def output_nodes(campaign, model):
@@ -86,8 +94,22 @@ def damping_table(campaign, variant):
         return [(0.0, 0.0)], [0.0]
     if d.zeta is None:
         return list(zip(d.alpha, d.beta)), list(range(len(d.alpha)))
-    pairs = [rayleigh_coefficients(variant.flexible_omega, z, d.modes) for z in d.zeta]
+    kappa = np.diag(variant.bending)[variant.rigid:]
+    pairs = [rayleigh_coefficients(variant.flexible_omega[: len(kappa)], z, d.modes, kappa) for z in d.zeta]
     return pairs, list(d.zeta)
+
+
+def damping_ratios(variant, pairs, n_modes):
+    """ζ achieved at the first `n_modes` modes by each (α, β): (damping, mode), NaN for rigid modes
+    (and past the last mode)."""
+    out = np.full((len(pairs), n_modes), np.nan)
+    r, k = variant.rigid, len(variant.bending)
+    for row, (alpha, beta) in enumerate(pairs):
+        ratios = modal_damping_ratios(variant.omega[r:k], variant.bending[r:, r:], alpha, beta)
+        shown = min(n_modes, k) - r
+        if shown > 0:
+            out[row, r: r + shown] = ratios[:shown]
+    return out
 
 
 def mode_shapes(variant, model, nodes, n_modes):

@@ -17,7 +17,8 @@ from ._record import support_forces
 from ._static import static_solve
 from ._system import make_system
 
-__all__ = ["STATUS", "equilibrium", "static_support_forces", "rayleigh_coefficients", "critical_step", "run_many"]
+__all__ = ["STATUS", "equilibrium", "static_support_forces", "rayleigh_coefficients", "modal_damping_ratios",
+           "critical_step", "run_many"]
 
 STATUS = STATUSES
 """The meaning of a kernel's return code (its index)."""
@@ -55,8 +56,13 @@ def static_support_forces(model, formulation, u):
     return out
 
 
-def rayleigh_coefficients(omega, zeta, modes):
+def rayleigh_coefficients(omega, zeta, modes, bending=None):
     """α (1/s) and β (s) of ``C = αM + βK_b`` giving ratio ζ at the flexible modes named.
+
+    The damping acts on the bending stiffness alone (paper eq. 18) while the modes are those of
+    ``K_b + K_ax``: a mass-normalised mode φᵢ gets ``φᵢᵀCφᵢ = α + β κᵢ`` with ``κᵢ = φᵢᵀ K_b φᵢ``, so
+    ``ζᵢ = (α + β κᵢ) / (2 ωᵢ)``. The fit solves that for ζ at modes i and j; with ``κ = ω²`` (no
+    axial stiffness) it is the textbook ``α = 2ζωᵢωⱼ/(ωᵢ+ωⱼ)``, ``β = 2ζ/(ωᵢ+ωⱼ)``.
 
     Parameters
     ----------
@@ -66,13 +72,54 @@ def rayleigh_coefficients(omega, zeta, modes):
         Damping ratio.
     modes : sequence of int
         One mode (α = 2ζω, β = 0) or two (i, j), counted from 1.
+    bending : ndarray, optional
+        κ of the same modes, 1/s² (default ω²).
     """
     if max(modes) > len(omega):
         raise SeisframeError(f"damping.modes: mode {max(modes)} asked, the frame has {len(omega)} flexible modes")
     if len(modes) == 1:
         return 2.0 * zeta * omega[modes[0] - 1], 0.0
-    wi, wj = omega[modes[0] - 1], omega[modes[1] - 1]
-    return 2.0 * zeta * wi * wj / (wi + wj), 2.0 * zeta / (wi + wj)
+    kappa = np.asarray(omega) ** 2 if bending is None else np.asarray(bending)
+    i, j = modes[0] - 1, modes[1] - 1
+    if kappa[i] == kappa[j]:
+        raise SeisframeError(f"damping.modes: modes {modes[0]} and {modes[1]} have the same bending stiffness: "
+                             "no Rayleigh pair tells them apart; name other modes")
+    beta = 2.0 * zeta * (omega[j] - omega[i]) / (kappa[j] - kappa[i])
+    return 2.0 * zeta * omega[i] - beta * kappa[i], beta
+
+
+def modal_damping_ratios(omega, bending, alpha, beta):
+    """Damping ratio of each flexible mode under ``C = αM + βK_b``: ``−Re λ / |λ|`` of the damped
+    system's eigenvalues λ, on the modes given (1).
+
+    C is not proportional to K = K_b + K_ax, so the modes couple: the ratio is not the diagonal
+    ``(α + β κᵢ)/(2ωᵢ)`` alone (the fit sets that; a higher mode can be 10 % off it). On the m
+    mass-normalised modes Φ the free vibration is ``η̈ + (αI + βΦᵀK_bΦ) η̇ + Ω² η = 0``; its 2m
+    eigenvalues, in conjugate pairs, are sorted by modulus and matched to the modes in order.
+
+    Parameters
+    ----------
+    omega : ndarray (m,)
+        Circular frequencies of the flexible modes, ascending, rad/s (> 0).
+    bending : ndarray (m, m)
+        ``ΦᵀK_bΦ`` of the same mass-normalised modes, 1/s².
+    alpha, beta : float
+        Rayleigh coefficients, 1/s and s.
+
+    Returns
+    -------
+    ndarray (m,)
+        ζ of each mode (1 and above: overdamped).
+    """
+    omega = np.asarray(omega, dtype=float)
+    m = len(omega)
+    state = np.zeros((2 * m, 2 * m))
+    state[:m, m:] = np.eye(m)
+    state[m:, :m] = -np.diag(omega ** 2)
+    state[m:, m:] = -(alpha * np.eye(m) + beta * np.asarray(bending))
+    roots = np.linalg.eigvals(state)
+    roots = roots[np.argsort(np.abs(roots), kind="stable")]
+    return np.array([-roots[2 * k].real / abs(roots[2 * k]) for k in range(m)])
 
 
 def critical_step(model, formulation, u=None):

@@ -143,6 +143,7 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
     ds["run_key"] = (run, _squeeze(result, result.run_key).astype(str), attributes("run_key"))
     ds["rayleigh_alpha"] = (("variant", "damping"), result.rayleigh_alpha, attributes("rayleigh_alpha"))
     ds["rayleigh_beta"] = (("variant", "damping"), result.rayleigh_beta, attributes("rayleigh_beta"))
+    ds["damping_ratio"] = (("variant", "damping", "mode"), result.damping_ratio, attributes("damping_ratio"))
     ds["initial_displacement"] = (("variant", "node", "axis"), result.initial, attributes("initial_displacement"))
     if np.isfinite(result.critical_step).any():
         ds["critical_step"] = (("variant",), result.critical_step, attributes("critical_step"))

@@ -153,6 +153,8 @@ class DynamicResult:
         1/s and s.
     critical_step : ndarray (variant,)
         s, NaN unless central difference.
+    damping_ratio : ndarray (variant, damping, mode)
+        ζ achieved at each of the first modes, ``(α + β φᵀK_bφ) / 2ω`` (NaN for rigid modes).
     initial : ndarray (variant, node, 2)
         Initial displacement, m.
     processing : str
@@ -188,6 +190,7 @@ class DynamicResult:
     rayleigh_alpha: np.ndarray
     rayleigh_beta: np.ndarray
     critical_step: np.ndarray
+    damping_ratio: np.ndarray
     initial: np.ndarray
     processing: str
     run_key: np.ndarray
