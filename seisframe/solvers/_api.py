@@ -297,14 +297,18 @@ def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, toler
     if integrator == "modal":
         if formulation != "linear":
             raise SeisframeError("analysis.integrator: 'modal' needs formulation = 'linear'")
-        omega, shapes, _ = natural_modes(model.mass_matrix, model.stiffness)
+        omega, shapes, rigid = natural_modes(model.mass_matrix, model.stiffness)
         kept = np.ascontiguousarray(shapes[:, :modes])
         damping = alpha * model.mass_matrix + beta * model.bending_stiffness
-        E11, E12, E13, G, H = modal_operators(kept, model.mass_matrix, damping, model.stiffness, model.load,
+        # about the static state K u_s = Q, so that a frame at rest is at u_s exactly whatever modes are
+        # kept (the truncated ones are static); a mechanism has no static state: the load drives the modes
+        static = np.zeros_like(u0) if rigid else np.linalg.solve(model.stiffness, model.load)
+        load = model.load if rigid else np.zeros_like(model.load)
+        E11, E12, E13, G, H = modal_operators(kept, model.mass_matrix, damping, model.stiffness, load,
                                               model.ground_influence, dt)
-        x0 = np.concatenate([kept.T @ model.mass_matrix @ u0, kept.T @ model.mass_matrix @ v0])
+        x0 = np.concatenate([kept.T @ model.mass_matrix @ (u0 - static), kept.T @ model.mass_matrix @ v0])
 
         def run(system, outputs, ground, *out):
-            return modal_run(system, outputs, ground, kept, E11, E12, E13, G, H, x0, *out)
+            return modal_run(system, outputs, ground, kept, E11, E12, E13, G, H, x0, static, *out)
         return run
     raise SeisframeError(f"analysis.integrator: unknown integrator {integrator!r}")

@@ -9,6 +9,11 @@ On m mass-normalised modes Φ (``ΦᵀMΦ = I``, ``ΦᵀKΦ = Ω²``) the state 
 With a_g linear within a step (as records are), the step is exact (the Nigam-Jennings idea for a
 coupled system): ``x₊ = E₁₁ x + E₁₂ p + E₁₃ (p₊ − p)/Δt`` with E the exponential of
 ``[[A, B, 0], [0, 0, I], [0, 0, 0]] Δt``. The only error is the truncation to m modes.
+
+The modes vibrate about the static state ``u_s = K⁻¹Q`` (the wrapper passes Q = 0 here and u_s as the
+kernel's offset), so a frame at rest stays at its static displacement and its reactions carry the
+whole weight whatever m is: the truncated modes keep their static part instead of losing it. A
+mechanism (K singular) has no static state; its load then enters through ΦᵀQ as above.
 """
 import numpy as np
 
@@ -60,9 +65,13 @@ def modal_operators(modes, mass, damping, stiffness, load, ground_influence, dt)
 
 
 @jit
-def modal_run(system, outputs, ground_acceleration, modes, E11, E12, E13, G, H, x0, displacement, velocity,
+def modal_run(system, outputs, ground_acceleration, modes, E11, E12, E13, G, H, x0, offset, displacement, velocity,
               acceleration, reaction):
-    """One dynamic run by exact modal stepping; records and return code as `implicit_run`."""
+    """One dynamic run by exact modal stepping; records and return code as `implicit_run`.
+
+    The displacement is ``offset + Φ η`` (m): the modes vibrate about `offset`, the static state under
+    the load, whose part in the truncated modes is thus kept (static), not dropped.
+    """
     n, m = modes.shape
     x, following = x0.copy(), np.empty(2 * m)
     p, q = np.empty(2), np.empty(2)
@@ -77,7 +86,8 @@ def modal_run(system, outputs, ground_acceleration, modes, E11, E12, E13, G, H, 
                 for k in range(2 * m):
                     eta_dd[j] += G[j, k] * x[k]
             for i in range(n):
-                u[i] = v[i] = a[i] = 0.0
+                u[i] = offset[i]
+                v[i] = a[i] = 0.0
                 for j in range(m):
                     u[i] += modes[i, j] * x[j]
                     v[i] += modes[i, j] * x[m + j]
