@@ -285,3 +285,42 @@ def test_ctrl_c_stops_the_process_at_once_and_says_what_is_kept(tmp_path):
     kept = len(list(folder.glob("*.npz")))
     assert last == f"seisframe: interrupted: {kept} of 16 runs are kept in {folder}; run the same command again to resume"
     assert kept >= 1 and not target.exists()
+
+
+VERTICAL = CLASSIC / "RSN6_IMPVALL.I_I-ELC-UP.AT2"
+
+
+def test_a_vertical_record_is_refused_unless_its_direction_is_set(tmp_path):
+    cf = portal(tmp_path, records=("elcentro",))
+    text = cf.path.read_text().replace(RECORDS["elcentro"], VERTICAL.name)
+    cf.path.write_text(text)
+    result = run_cli("run", cf.path)
+    assert result.exit_code == 1 and len(result.stderr.strip().splitlines()) == 1
+    assert "records[0].direction" in result.stderr and "vertical component" in result.stderr and "'UP'" in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["portal.toml"]
+
+
+def test_a_vertical_record_shakes_the_frame_vertically(tmp_path):
+    """With direction = "y" the ground moves the frame up and down: a column's top moves with the ground
+    (the columns are stiff axially), so its absolute vertical acceleration is a_g; the frame barely
+    sways (only through the asymmetry of its supports and mass), while the same record along x sways it."""
+    text = portal(tmp_path, records=("elcentro",), zeta="[0.05]", scale="factor = [1.0]").path.read_text()
+    path = tmp_path / "portal.toml"
+    path.write_text(text.replace(f'file = "{(CLASSIC / RECORDS["elcentro"]).as_posix()}"',
+                                 f'file = "{VERTICAL.as_posix()}"\ndirection = "y"'))
+    up = run_campaign(load_campaign(path), tmp_path / "up.nc")
+    path.write_text(path.read_text().replace('direction = "y"', 'direction = "x"'))
+    across = run_campaign(load_campaign(path), tmp_path / "across.nc")
+    with xr.open_dataset(up.path) as ds, xr.open_dataset(across.path) as other:
+        assert list(ds.record_direction.values) == ["y"] and list(other.record_direction.values) == ["x"]
+        dynamic = ds.displacement - ds.initial_displacement
+        ground = ds.ground_acceleration.isel(scale=0, record=0)
+        b_y = dynamic.sel(node="B", axis="y").isel(variant=0, damping=0, scale=0, record=0)
+        b_x = dynamic.sel(node="B", axis="x").isel(variant=0, damping=0, scale=0, record=0)
+        sway = float(np.abs(other.displacement - other.initial_displacement).sel(node="B", axis="x").max())
+        assert float(np.abs(b_x).max()) < 0.02 * sway
+        # a column top follows the ground (relative displacement tiny), so its absolute acceleration is a_g
+        a_y = ds.acceleration.sel(node="B", axis="y").isel(variant=0, damping=0, scale=0, record=0)
+        np.testing.assert_allclose(a_y.values, ground.values, atol=0.05 * float(np.abs(ground).max()))
+        assert float(np.abs(b_y).max()) > 0
+        assert ds.run_key.values[0, 0, 0, 0] != other.run_key.values[0, 0, 0, 0]

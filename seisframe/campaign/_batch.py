@@ -27,6 +27,8 @@ class BatchTask:
         The key of each run.
     variant, damping : int
         Where the batch sits on those axes.
+    direction : {"x", "y"}
+        The direction of the batch's ground motions.
     model : seisframe.model.Model
     initial : ndarray (n,)
         Initial displacement, m.
@@ -49,6 +51,7 @@ class BatchTask:
     keys: tuple
     variant: int
     damping: int
+    direction: str
     model: object
     initial: np.ndarray
     nodes: list
@@ -102,10 +105,11 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
         Threads inside the batch (1 when the schedule already spreads batches over the cores).
     """
     a = task.analysis
-    outputs = make_outputs(task.model, task.nodes, task.every)
+    outputs = make_outputs(task.model, task.nodes, task.every, task.direction)
     result = run_many(task.model, a.formulation, a.integrator, outputs, task.ground, task.dt, task.initial,
                       alpha=task.alpha, beta=task.beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
-                      max_iterations=a.max_iterations, modes=a.modes, quantities=task.quantities, workers=workers)
+                      max_iterations=a.max_iterations, modes=a.modes, quantities=task.quantities, workers=workers,
+                      direction=task.direction)
     status = np.asarray(result["status"]).astype(str)
     n_runs = len(status)
     histories = {}

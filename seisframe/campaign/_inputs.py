@@ -9,7 +9,7 @@ from .._errors import SeisframeError
 from ..records import (bandpass, baseline_correct, factor_to_pga, factor_to_sa, intensity_measures, on_grid,
                        read_record, remove_mean, resample, response_spectrum, taper, time_scale)
 
-__all__ = ["read_inputs", "processing_note", "time_grid", "unit_ground", "scale_factors", "input_measures",
+__all__ = ["read_inputs", "is_vertical", "VERTICAL", "processing_note", "time_grid", "unit_ground", "scale_factors", "input_measures",
            "DEFAULT_SPECTRUM_PERIODS"]
 
 DEFAULT_SPECTRUM_PERIODS = np.geomspace(0.01, 10.0, 100)
@@ -48,12 +48,34 @@ def processing_note(processing, time_factor):
     return "; ".join(steps)
 
 
+VERTICAL = ("UP", "DWN", "DOWN", "UD", "V", "VER", "VERT", "Z")
+"""Components that a record's own metadata (the AT2 header line, K-NET's ``UD``) names vertical; a
+three-letter SEED channel code (ObsPy) is vertical when it ends in Z (``HNZ``)."""
+
+
+def is_vertical(record) -> bool:
+    """Whether the record's metadata says it is a vertical component."""
+    component = str(record.metadata.get("component", "")).strip().upper()
+    return component in VERTICAL or (len(component) == 3 and component.isalpha() and component.endswith("Z"))
+
+
 def read_inputs(campaign_file):
-    """The campaign's records (m/s^2): read, processed as [processing] says, time-scaled by [scale] time."""
+    """The campaign's records (m/s^2): read, processed as [processing] says, time-scaled by [scale] time.
+
+    Raises
+    ------
+    SeisframeError
+        For a record that its file calls vertical while the campaign does not set its direction.
+    """
     c = campaign_file.campaign
     out = []
-    for spec in c.records:
+    for i, spec in enumerate(c.records):
         record = read_record(campaign_file.resolve(spec.file), name=spec.name, units=spec.units, channel=spec.channel)
+        if spec.direction is None and is_vertical(record):
+            raise SeisframeError(
+                f"records[{i}].direction: {spec.file} is a vertical component by its own metadata (component "
+                f"{record.metadata.get('component')!r}); set direction = \"y\" "
+                "to shake the frame vertically, or \"x\" to apply it horizontally anyway")
         record = _process(record, c.processing)
         out.append(time_scale(record, c.scale.time) if c.scale.time != 1.0 else record)
     return out

@@ -116,6 +116,11 @@ class DynamicPlan:
         return self.campaign_file.campaign
 
     @property
+    def directions(self):
+        """The direction each record shakes the frame in (x without records)."""
+        return [spec.axis for spec in self.campaign.records] or ["x"]
+
+    @property
     def shape(self):
         """The run grid's shape."""
         return self.keys.shape
@@ -152,7 +157,7 @@ class DynamicPlan:
         return int(max(1, min(MAX_BATCH, by_memory, math.ceil(runs / (4 * max(workers, 1))))))
 
     def tasks(self, keys, size):
-        """The batches of the given run keys: runs of one variant × damping, `size` at most a batch,
+        """The batches of the given run keys: runs of one variant × damping (and direction), `size` at most a batch,
         the runs of each variant × damping split into near-equal batches.
 
         Yields
@@ -162,9 +167,10 @@ class DynamicPlan:
         groups = {}
         for key in keys:
             iv, idamp, iscale, irecord = self.positions[key][0]
-            groups.setdefault((int(iv), int(idamp)), []).append((key, int(iscale), int(irecord)))
+            group = (int(iv), int(idamp), self.directions[int(irecord)])
+            groups.setdefault(group, []).append((key, int(iscale), int(irecord)))
         c = self.campaign_file
-        for (iv, idamp), runs in groups.items():
+        for (iv, idamp, direction), runs in groups.items():
             variant, cv = self.variants[iv], c.variants[iv]
             alpha, beta = self.rayleigh[iv, idamp]
             n_batches = -(-len(runs) // size)
@@ -173,7 +179,7 @@ class DynamicPlan:
                 ground = np.stack([self.factors[iv, s, r] * self.unit[r] for _, s, r in chunk])
                 yield BatchTask(
                     name=f"v{iv}-d{idamp}-{chunk[0][0][:16]}", keys=tuple(k for k, _, _ in chunk), variant=iv,
-                    damping=idamp, model=variant.model, initial=variant.initial, nodes=self.nodes,
+                    damping=idamp, direction=direction, model=variant.model, initial=variant.initial, nodes=self.nodes,
                     analysis=cv.analysis, every=self.every, quantities=self.quantities, histories=self.histories,
                     ground=ground, dt=self.dt, alpha=float(alpha), beta=float(beta))
 
@@ -182,7 +188,7 @@ class DynamicPlan:
         c = self.campaign
         info = frame_info(self.campaign_file, self.variants, self.nodes)
         out = DynamicResult(
-            frame=info, records=[RecordInfo.of(r) for r in self.records], dt=self.dt, every=self.every,
+            frame=info, records=[RecordInfo.of(r, d) for r, d in zip(self.records, self.directions)], dt=self.dt, every=self.every,
             n_steps=self.n_steps, quantities=self.quantities, histories=self.histories,
             supports=list(self.variants[0].model.support_names), damping_values=list(self.damping_values),
             damping_kind="zeta" if (c.damping and c.damping.zeta) else "explicit", scale_kind=c.scale.kind,

@@ -93,12 +93,20 @@ class DampingSpec(_Table):
 
 
 class RecordSpec(_Table):
-    """One ground-motion component: a name and a file (relative to the campaign file's folder)."""
+    """One ground-motion component: a name and a file (relative to the campaign file's folder), and the
+    direction it shakes the frame in: x (horizontal, the default) or y (a vertical component; a record
+    whose file says it is vertical must say which)."""
 
     name: str
     file: str
     units: str | None = None
     channel: str | None = None
+    direction: Literal["x", "y"] | None = None
+
+    @property
+    def axis(self) -> str:
+        """The direction applied: x unless the file says y."""
+        return self.direction or "x"
 
 
 class ProcessingSpec(_Table):

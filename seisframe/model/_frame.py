@@ -105,9 +105,18 @@ class Model:
     reaction_bending: np.ndarray
     reaction_axial: np.ndarray
     reaction_ground: np.ndarray
+    vertical_ground_influence: np.ndarray
+    vertical_ground_direction: np.ndarray
+    vertical_reaction_ground: np.ndarray
     reaction_load: np.ndarray
     n_frame_nodes: int
     half_bandwidth: int
+
+    def ground(self, direction="x"):
+        """``(M ι, ι, (M ι) on the reaction rows)`` of a ground motion along x or y (kg, 1, kg)."""
+        if direction == "y":
+            return self.vertical_ground_influence, self.vertical_ground_direction, self.vertical_reaction_ground
+        return self.ground_influence, self.ground_direction, self.reaction_ground
 
     @property
     def n_coordinates(self) -> int:
@@ -331,8 +340,10 @@ def build_model(frame, sections) -> Model:
     to_free = -np.ones(n_full, dtype=np.int64)
     to_free[free] = np.arange(len(free))
     influence_full = np.zeros(n_full)
-    for dx, _ in mesh.position_dof.values():
+    vertical_full = np.zeros(n_full)
+    for dx, dy in mesh.position_dof.values():
         influence_full[dx] = 1.0
+        vertical_full[dy] = 1.0
 
     support_names = list(frame.supports)
     rows = [d for name in support_names for d in mesh.position_dof[mesh.names.index(name)] if d in fixed_set]
@@ -374,6 +385,9 @@ def build_model(frame, sections) -> Model:
         reaction_bending=bending[rf],
         reaction_axial=axial[rf],
         reaction_ground=(mass @ influence_full)[rows],
+        vertical_ground_influence=(mass @ vertical_full)[free],
+        vertical_ground_direction=vertical_full[free],
+        vertical_reaction_ground=(mass @ vertical_full)[rows],
         reaction_load=load[rows],
         n_frame_nodes=len(frame.nodes),
         half_bandwidth=bandwidth,

@@ -146,7 +146,7 @@ def _empty_records(n_runs, n_records, outputs, n_reaction, quantities):
 
 def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0.0, beta=0.0, hht_alpha=-0.05,
              tolerance=1e-8, max_iterations=25, modes=6, quantities=("displacement", "acceleration"),
-             workers=None):
+             workers=None, direction="x"):
     """Run one frame under many ground-acceleration histories, spread over threads.
 
     `linear` runs by Newmark, HHT or central difference share one factor of the effective matrix and
@@ -178,6 +178,8 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         Which of displacement, velocity, acceleration, reaction to record.
     workers : int, optional
         Threads (default: the machine's cores).
+    direction : {"x", "y"}
+        The ground motion's direction (y: a vertical component); `outputs` must say the same.
 
     Returns
     -------
@@ -186,7 +188,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         (n_runs, n_records, n_reaction_rows), with zero width for what was not asked, and ``status``
         (n_runs,) of str.
     """
-    system = make_system(model, formulation, alpha, beta)
+    system = make_system(model, formulation, alpha, beta, direction)
     ground = np.ascontiguousarray(ground, dtype=float)
     n_runs, n_samples = ground.shape
     n_records = (n_samples - 1) // outputs.every + 1
@@ -305,7 +307,7 @@ def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, toler
         static = np.zeros_like(u0) if rigid else np.linalg.solve(model.stiffness, model.load)
         load = model.load if rigid else np.zeros_like(model.load)
         E11, E12, E13, G, H = modal_operators(kept, model.mass_matrix, damping, model.stiffness, load,
-                                              model.ground_influence, dt)
+                                              system.ground_influence, dt)
         x0 = np.concatenate([kept.T @ model.mass_matrix @ (u0 - static), kept.T @ model.mass_matrix @ v0])
 
         def run(system, outputs, ground, *out):

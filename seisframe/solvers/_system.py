@@ -31,7 +31,7 @@ def _band(matrix, bandwidth):
     return out
 
 
-def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
+def make_system(model, formulation, alpha=0.0, beta=0.0, direction="x") -> System:
     """Gather the kernel arrays of a model.
 
     Parameters
@@ -40,7 +40,10 @@ def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
     formulation : {"ancf", "linear"}
     alpha, beta : float
         Rayleigh coefficients of ``C = αM + βK_b``, 1/s and s.
+    direction : {"x", "y"}
+        The ground motion's direction (y: a vertical component).
     """
+    influence, _, reaction_ground = model.ground(direction)
     nonlinear = formulation == "ancf"
     stiffness = model.bending_stiffness if nonlinear else model.stiffness
     damping = alpha * model.mass_matrix + beta * model.bending_stiffness
@@ -57,12 +60,12 @@ def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
         length=model.element_length,
         rigidity=model.element_axial_rigidity,
         load=model.load.copy(),
-        ground_influence=model.ground_influence.copy(),
+        ground_influence=influence.copy(),
         reaction_mass=np.ascontiguousarray(model.reaction_mass),
         reaction_damping=np.ascontiguousarray(alpha * model.reaction_mass + beta * model.reaction_bending),
         reaction_stiffness=np.ascontiguousarray(reaction_stiffness),
         reaction_index=model.element_reaction_index,
-        reaction_ground=model.reaction_ground.copy(),
+        reaction_ground=reaction_ground.copy(),
         reaction_load=model.reaction_load.copy(),
         divergence_limit=1e3 * size,
         force_rounding=16 * np.finfo(float).eps * np.abs(model.reference).max()
@@ -70,9 +73,10 @@ def make_system(model, formulation, alpha=0.0, beta=0.0) -> System:
     )
 
 
-def make_outputs(model, nodes, every=1) -> Outputs:
-    """The output coordinates of the named mesh nodes, x then y for each."""
+def make_outputs(model, nodes, every=1, direction="x") -> Outputs:
+    """The output coordinates of the named mesh nodes, x then y for each; the absolute acceleration
+    adds a_g to the component along the ground motion's `direction`."""
     rows = [model.node_names.index(n) for n in nodes]
     index = model.node_index[rows].reshape(-1).astype(np.int64)
-    ground = np.tile([1.0, 0.0], len(rows))
+    ground = np.tile([0.0, 1.0] if direction == "y" else [1.0, 0.0], len(rows))
     return Outputs(index=np.ascontiguousarray(index), ground=ground, every=int(every))

@@ -183,6 +183,7 @@ def _record_coords(result: DynamicResult):
                         {"units": "1", "long_name": "number of points in the file"}),
         "record_units": ("record", meta("units")),
         "record_format": ("record", meta("format")),
+        "record_direction": ("record", meta("direction"), {"long_name": "direction the record shakes the frame in, x or y"}),
     }
 
 

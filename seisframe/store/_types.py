@@ -110,15 +110,16 @@ class RecordInfo:
     npts: int = 0
     units: str = ""
     format: str = ""
+    direction: str = "x"
 
     @classmethod
-    def of(cls, record):
-        """From a `seisframe.records.Record`."""
+    def of(cls, record, direction="x"):
+        """From a `seisframe.records.Record` and the direction it is applied in."""
         meta = record.metadata
         return cls(name=record.name, source=str(meta.get("source", "")), event=str(meta.get("event", "")),
                    station=str(meta.get("station", "")), component=str(meta.get("component", "")),
                    dt=float(meta.get("dt", record.dt)), npts=int(meta.get("npts", record.npts)),
-                   units=str(meta.get("units", "")), format=str(meta.get("format", "")))
+                   units=str(meta.get("units", "")), format=str(meta.get("format", "")), direction=direction)
 
 
 @dataclass

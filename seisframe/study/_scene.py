@@ -133,6 +133,9 @@ def _first_records(campaign_file, variant, n):
     if n > max(len(variant.records), 1):
         raise SeisframeError(f"study.records: {n} asked, the campaign has {len(variant.records)}")
     trimmed = variant.model_copy(update={"records": variant.records[:n]})
+    if any(spec.axis != "x" for spec in trimmed.records):
+        raise SeisframeError("study: the scene's records shake the frame along x only; a record with "
+                             "direction = \"y\" cannot be one of its first [study] records")
     return read_inputs(dataclasses.replace(campaign_file, campaign=trimmed))
 
 
