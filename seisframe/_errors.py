@@ -1,6 +1,6 @@
 """The one exception a user's mistake raises."""
 
-__all__ = ["SeisframeError", "CampaignInterrupted"]
+__all__ = ["SeisframeError", "SeisframeWarning", "CampaignInterrupted"]
 
 
 class SeisframeError(Exception):
@@ -26,3 +26,8 @@ class CampaignInterrupted(Exception):
         super().__init__(f"interrupted: {done} of {total} runs are kept in {folder}; run the same command "
                          "again to resume")
         self.done, self.total, self.folder = done, total, folder
+
+
+class SeisframeWarning(UserWarning):
+    """Something the user should know that does not stop the work (an implausible value, an input the
+    analysis step filters); the CLI prints it as one line."""

@@ -143,9 +143,12 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
         typer.echo(f"{len(cf.variants)} variant(s), {len(cf.campaign.records)} record(s), "
                    f"analysis {cf.campaign.analysis.type} / {cf.campaign.analysis.formulation} / "
                    f"{cf.campaign.analysis.integrator}")
-        for record in read_inputs(cf):
+        records = read_inputs(cf)
+        for record in records:
             typer.echo(f"record {record.name}: {record.npts} points of {record.dt:g} s, PGA {pga(record):.4g} m/s^2"
                        f" ({record.metadata.get('event', '')})")
+        if cf.campaign.analysis.type == "dynamic":
+            typer.echo(_run_plan(cf, records))
         for i, cv in enumerate(cf.variants):
             v = prepare_variant(cv)
             m = v.model
@@ -161,6 +164,33 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
             typer.echo(f"  critical central-difference step (undamped): {dt_cr:.3g} s")
     except SeisframeError as error:
         _fail(error)
+
+
+_LIMITS = {
+    "newmark": "implicit, unconditionally stable (average acceleration: no numerical damping)",
+    "hht": "implicit, unconditionally stable, damps the highest modes",
+    "central-difference": "explicit: stable below each variant's critical step (below)",
+    "modal": "exact for piecewise-linear input on the modes kept",
+}
+
+
+def _run_plan(cf, records):
+    """One line: the step, duration and steps of every run, how many runs, the integrator's limits;
+    a step coarser than a record's warns (what it keeps of the record)."""
+    from .campaign import time_grid, unit_ground
+    from .campaign._inputs import applied_measures
+
+    a, c = cf.campaign.analysis, cf.campaign
+    dt, n_steps = time_grid(a, records)
+    if records:
+        applied_measures(cf, records, unit_ground(records, dt, n_steps, c.processing.resample), dt)
+    n_damping = len(c.damping.zeta or c.damping.alpha) if c.damping else 1
+    n_scale, n_record = (len(c.scale.values), len(records)) if records else (1, 1)
+    runs = len(cf.variants) * n_damping * n_scale * n_record
+    extra = f" of {a.modes} modes" if a.integrator == "modal" else ""
+    return (f"run plan: dt {dt:g} s, {n_steps * dt:g} s ({n_steps} steps) a run, {runs} run(s) = {len(cf.variants)} "
+            f"variant(s) x {n_damping} damping x {n_scale} scale(s) x {n_record} record(s); "
+            f"{a.formulation} {a.integrator}{extra}: {_LIMITS[a.integrator]}")
 
 
 @app.command()
@@ -258,12 +288,12 @@ def study(
 
 
 def _one_line_warnings(show):
-    """`warnings.showwarning` that prints seisframe's warnings (an implausible value) as one line,
-    ``seisframe: warning: FILE: ...``, and hands every other warning to `show`."""
+    """`warnings.showwarning` that prints seisframe's warnings (an implausible value, a filtered input)
+    as one line, ``seisframe: warning: FILE: ...``, and hands every other warning to `show`."""
     def shown(message, category, filename, lineno, file=None, line=None):
-        from .config import ImplausibleValueWarning
+        from ._errors import SeisframeWarning
 
-        if issubclass(category, ImplausibleValueWarning):
+        if issubclass(category, SeisframeWarning):
             print(f"seisframe: warning: {filename}: {message}", file=file or sys.stderr)
         else:
             show(message, category, filename, lineno, file, line)

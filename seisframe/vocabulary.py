@@ -118,5 +118,8 @@ def attributes(name: str) -> dict:
     if name in MEASURES:
         m = MEASURES[name]
         return {"units": m.units, "long_name": m.long_name}
+    if name.startswith("applied_") and name[8:] in MEASURES:
+        m = MEASURES[name[8:]]
+        return {"units": m.units, "long_name": f"{m.long_name}, as applied on the analysis grid"}
     units, long_name = VARIABLES[name]
     return {"units": units, "long_name": long_name}

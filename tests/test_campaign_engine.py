@@ -324,3 +324,23 @@ def test_a_vertical_record_shakes_the_frame_vertically(tmp_path):
         np.testing.assert_allclose(a_y.values, ground.values, atol=0.05 * float(np.abs(ground).max()))
         assert float(np.abs(b_y).max()) > 0
         assert ds.run_key.values[0, 0, 0, 0] != other.run_key.values[0, 0, 0, 0]
+
+
+def test_a_step_coarser_than_the_record_says_so_and_the_result_keeps_what_the_frame_felt(tmp_path):
+    from seisframe.campaign import InputFilteredWarning
+
+    cf = portal(tmp_path, records=("elcentro",), scale="factor = [1.0, 2.0]", dt=0.05, duration=20.0)
+    with pytest.warns(InputFilteredWarning, match=r"record 'elcentro': the analysis step 0.05 s is coarser than "
+                                                   r"its 0.01 s: the step keeps \d+\.\d% of its PGA"):
+        report = run_campaign(cf, tmp_path / "out.nc")
+    with xr.open_dataset(report.path) as ds:
+        felt = np.abs(ds.ground_acceleration).max("time").values  # (scale, record): the input stepped through
+        np.testing.assert_allclose(ds.applied_pga.values[0], felt, rtol=1e-12)
+        assert (ds.applied_pga < ds.pga).all()  # the file's PGA is not what the frame felt
+        assert ds.applied_arias_intensity.attrs["units"] == "m/s"
+    done = run_cli("check", cf.path)
+    assert done.exit_code == 0
+    plan = [line for line in done.stdout.splitlines() if line.startswith("run plan:")]
+    assert plan == ["run plan: dt 0.05 s, 20 s (400 steps) a run, 8 run(s) = 2 variant(s) x 2 damping x "
+                    "2 scale(s) x 1 record(s); linear newmark: implicit, unconditionally stable (average "
+                    "acceleration: no numerical damping)"]

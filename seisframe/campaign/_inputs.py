@@ -2,14 +2,15 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
-from .._errors import SeisframeError
-from ..records import (bandpass, baseline_correct, factor_to_pga, factor_to_sa, intensity_measures, on_grid,
+from .._errors import SeisframeError, SeisframeWarning
+from ..records import (Record, bandpass, baseline_correct, factor_to_pga, factor_to_sa, intensity_measures, on_grid,
                        read_record, remove_mean, resample, response_spectrum, taper, time_scale)
 
-__all__ = ["read_inputs", "is_vertical", "VERTICAL", "processing_note", "time_grid", "unit_ground", "scale_factors", "input_measures",
+__all__ = ["read_inputs", "is_vertical", "VERTICAL", "applied_measures", "InputFilteredWarning", "processing_note", "time_grid", "unit_ground", "scale_factors", "input_measures",
            "DEFAULT_SPECTRUM_PERIODS"]
 
 DEFAULT_SPECTRUM_PERIODS = np.geomspace(0.01, 10.0, 100)
@@ -130,6 +131,36 @@ def scale_factors(scale, records, first_period):
                     raise SeisframeError("scale.period: the frame has no flexible mode; give period")
                 out[i, j] = factor_to_sa(record, target, period)
     return out
+
+
+FILTERED = 0.02
+"""The part of a record's PGA or Arias intensity a coarse step may filter out without a warning."""
+
+
+class InputFilteredWarning(SeisframeWarning):
+    """The analysis step is coarser than a record's: the frame feels less than the file holds."""
+
+
+def applied_measures(campaign_file, records, unit, dt):
+    """Intensity measures of each record as the frame feels it (dict of name → (n_record,)): on the
+    analysis grid after resampling, up to the record's end or the analysis' duration; a warning (one
+    line) for each record the step filters by more than `FILTERED` of its PGA or Arias intensity."""
+    found = []
+    for record, row in zip(records, unit):
+        n = min(len(row), int(math.floor(record.duration / dt + 1e-9)) + 1)
+        applied = intensity_measures(Record(name=record.name, dt=dt, acceleration=row[:max(n, 2)]))
+        found.append(applied)
+        if dt > record.dt * (1 + 1e-9):
+            whole, kept = intensity_measures(record), intensity_measures(resample(record, dt))
+            if min(kept["pga"] / whole["pga"], kept["arias"] / whole["arias"]) >= 1.0 - FILTERED:
+                continue
+            warnings.warn_explicit(
+                f"record {record.name!r}: the analysis step {dt:g} s is coarser than its {record.dt:g} s: the "
+                f"step keeps {kept['pga'] / whole['pga']:.1%} of its PGA and {kept['arias'] / whole['arias']:.1%} "
+                f"of its Arias intensity (the rest is filtered out; the result's applied_* are what the frame "
+                f"felt); a step of {record.dt:g} s applies it whole",
+                InputFilteredWarning, filename=str(campaign_file.path), lineno=0, module="seisframe")
+    return {k: np.array([m[k] for m in found]) for k in found[0]} if found else {}
 
 
 def input_measures(records, periods):

@@ -23,7 +23,7 @@ from .._jit import FASTMATH
 from ..store import DynamicResult, FrameInfo, RecordInfo
 from ..vocabulary import FAILED
 from ._batch import BatchTask
-from ._inputs import (DEFAULT_SPECTRUM_PERIODS, input_measures, processing_note, read_inputs, scale_factors,
+from ._inputs import (DEFAULT_SPECTRUM_PERIODS, applied_measures, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
 from ._variants import (at_nodes, check_explicit, damping_ratios, damping_table, frequencies, mesh_layout, output_nodes,
                         prepare_variant)
@@ -95,6 +95,8 @@ class DynamicPlan:
     keys : ndarray (variant, damping, scale, record) of str
     damping_ratio : ndarray (variant, damping, mode)
         ζ achieved at the first modes (NaN for rigid ones).
+    applied : dict of str to ndarray (record,)
+        Intensity measures of the unscaled records as applied on the analysis grid.
     """
 
     campaign_file: object
@@ -110,6 +112,7 @@ class DynamicPlan:
     critical_step: np.ndarray
     keys: np.ndarray
     damping_ratio: np.ndarray
+    applied: dict
 
     @property
     def campaign(self):
@@ -201,6 +204,7 @@ class DynamicPlan:
         if self.records:
             periods = np.asarray(c.output.spectrum_periods or DEFAULT_SPECTRUM_PERIODS, dtype=float)
             out.measures, out.spectrum = input_measures(self.records, periods)
+            out.applied_measures = self.applied
             out.periods = periods
         return out
 
@@ -276,4 +280,5 @@ def plan_dynamic(campaign_file, force=False) -> DynamicPlan:
                        n_steps=n_steps, unit=unit, factors=factors, rayleigh=rayleigh, damping_values=tables[0][1],
                        critical_step=limits, keys=keys,
                        damping_ratio=np.array([damping_ratios(v, pairs, c.analysis.modes)
-                                               for v, (pairs, _) in zip(variants, tables)]))
+                                               for v, (pairs, _) in zip(variants, tables)]),
+                       applied=applied_measures(campaign_file, records, unit, dt))

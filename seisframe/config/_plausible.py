@@ -43,10 +43,12 @@ import warnings
 
 import numpy as np
 
+from .._errors import SeisframeWarning
+
 __all__ = ["ImplausibleValueWarning", "warn_implausible", "implausible_values", "BOUNDS"]
 
 
-class ImplausibleValueWarning(UserWarning):
+class ImplausibleValueWarning(SeisframeWarning):
     """A value of the right type outside the range of real frames or records: likely a unit slip."""
 
 

@@ -160,6 +160,9 @@ def _intensity(ds, result: DynamicResult):
     for name, m in MEASURES.items():
         ds[name] = (("variant", "scale", "record"), factor ** m.power * result.measures[m.key][None, None, :],
                     attributes(name))
+        ds[f"applied_{name}"] = (("variant", "scale", "record"),
+                                 factor ** m.power * result.applied_measures[m.key][None, None, :],
+                                 attributes(f"applied_{name}"))
     ds = ds.assign_coords(period=("period", result.periods, {"units": "s", "long_name": "period"}))
     ds["spectrum"] = (("record", "period"), result.spectrum, attributes("spectrum"))
     return ds

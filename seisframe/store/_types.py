@@ -169,6 +169,8 @@ class DynamicResult:
         Each record on the analysis grid, unscaled, m/s^2.
     measures : dict of str to ndarray (record,)
         Intensity measures of the unscaled inputs (keys of `intensity_measures`).
+    applied_measures : dict of str to ndarray (record,)
+        The same of the inputs as applied on the analysis grid (less where the step filters them).
     spectrum : ndarray (record, period)
         5 %-damped pseudo-spectral acceleration of the unscaled inputs, m/s^2.
     periods : ndarray (period,)
@@ -199,6 +201,7 @@ class DynamicResult:
     peaks: dict = field(default_factory=dict)
     unit_ground: np.ndarray | None = None
     measures: dict = field(default_factory=dict)
+    applied_measures: dict = field(default_factory=dict)
     spectrum: np.ndarray | None = None
     periods: np.ndarray | None = None
 
