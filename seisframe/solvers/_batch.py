@@ -101,27 +101,19 @@ def split_band(band, upper, lower):
 
 
 @jit
-def band_product_many(upper, lower, x, m, out):
-    """``out = A x`` for the m first columns of a padded multi-column x, summed as `band_matvec` sums.
-
-    Parameters
-    ----------
-    upper, lower : ndarray (b + 1, n)
-        `split_band` of ``A``.
-    x : ndarray (b + n + b, R)
-        Coordinate i of column c in ``x[b + i, c]``; the b rows above and below are 0.
-    m : int
-        Columns to multiply (m <= R).
-    out : ndarray (b + n + b, R)
-        Receives ``(A x)_i`` in row b + i; its padding rows are not touched. Not x.
-    """
+def _band_product(upper, lower, x, m, add, out):
+    """``out (+)= A x`` for the m first columns, summed as `band_matvec` sums (see `band_product_many`)."""
     b = upper.shape[0] - 1
     n = upper.shape[1]
     for i in range(n):
         p = b + i
         w = upper[0, i]
-        for c in range(m):
-            out[p, c] = w * x[p, c]
+        if add:
+            for c in range(m):
+                out[p, c] = out[p, c] + w * x[p, c]
+        else:
+            for c in range(m):
+                out[p, c] = w * x[p, c]
         k = 1
         while k < b:
             w1, w2, w3, w4 = upper[k, i], lower[k, i], upper[k + 1, i], lower[k + 1, i]
@@ -136,26 +128,27 @@ def band_product_many(upper, lower, x, m, out):
 
 
 @jit
+def band_product_many(upper, lower, x, m, out):
+    """``out = A x`` for the m first columns of a padded multi-column x, summed as `band_matvec` sums.
+
+    Parameters
+    ----------
+    upper, lower : ndarray (b + 1, n)
+        `split_band` of ``A``.
+    x : ndarray (b + n + b, R)
+        Coordinate i of column c in ``x[b + i, c]``; the b rows above and below are 0.
+    m : int
+        Columns to multiply (m <= R).
+    out : ndarray (b + n + b, R)
+        Receives ``(A x)_i`` in row b + i; its padding rows are not touched. Not x.
+    """
+    _band_product(upper, lower, x, m, False, out)
+
+
+@jit
 def band_product_add_many(upper, lower, x, m, out):
     """``out += A x`` term by term in the order of `band_matvec_add`; arguments as `band_product_many`."""
-    b = upper.shape[0] - 1
-    n = upper.shape[1]
-    for i in range(n):
-        p = b + i
-        w = upper[0, i]
-        for c in range(m):
-            out[p, c] = out[p, c] + w * x[p, c]
-        k = 1
-        while k < b:
-            w1, w2, w3, w4 = upper[k, i], lower[k, i], upper[k + 1, i], lower[k + 1, i]
-            for c in range(m):
-                out[p, c] = (out[p, c] + w1 * x[p + k, c] + w2 * x[p - k, c]
-                             + w3 * x[p + k + 1, c] + w4 * x[p - k - 1, c])
-            k += 2
-        if k == b:
-            w1, w2 = upper[k, i], lower[k, i]
-            for c in range(m):
-                out[p, c] = out[p, c] + w1 * x[p + k, c] + w2 * x[p - k, c]
+    _band_product(upper, lower, x, m, True, out)
 
 
 @jit
