@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from ..vocabulary import LAYOUT_DIMS, OK, QUANTITIES, STATUSES, peak_name
+from ..vocabulary import LAYOUT_DIMS, OK, QUANTITIES, RUN_DIMS, STATUSES, peak_name
 
 __all__ = ["Summary", "summarize"]
 
@@ -83,6 +83,9 @@ def summarize(ds: xr.Dataset) -> Summary:
             peak = ds[name].where(ds.status.astype(str) == OK) if "status" in ds else ds[name]
             peaks[name] = _peak_table(peak)
     frequencies = ds.frequency.values[0] if "frequency" in ds else np.empty(0)
-    sizes = {k: v for k, v in ds.sizes.items() if k not in LAYOUT_DIMS}
+    first = [*RUN_DIMS, "time", "node", "support", "axis", "mode", "period"]
+    names = sorted((d for d in ds.sizes if d not in LAYOUT_DIMS),
+                   key=lambda d: first.index(d) if d in first else len(first))
+    sizes = {d: ds.sizes[d] for d in names}
     return Summary(header=header, sizes=sizes, statuses=statuses, frequencies=frequencies, peaks=peaks,
                    left_out=sum(n for s, n in statuses.items() if s != OK))
