@@ -13,6 +13,9 @@ __all__ = [
 
 Point = tuple[float, float]
 
+LINEAR = ("linear", "pdelta")
+"""The formulations with constant matrices (one factorisation; modal superposition applies)."""
+
 
 class _Table(BaseModel):
     """A table of the campaign file: unknown keys refused, and every float (alone, in a list, a pair or a
@@ -172,7 +175,7 @@ class AnalysisSpec(_Table):
     """What to solve and how: analysis type, formulation, integrator, step (s) and duration (s)."""
 
     type: Literal["dynamic", "static", "modal"] = "dynamic"
-    formulation: Literal["ancf", "linear"] = "ancf"
+    formulation: Literal["ancf", "linear", "pdelta"] = "ancf"
     integrator: Literal["newmark", "hht", "central-difference", "modal"] = "newmark"
     dt: float | None = Field(default=None, gt=0, allow_inf_nan=False)
     duration: float | None = Field(default=None, gt=0, allow_inf_nan=False)
@@ -186,8 +189,10 @@ class AnalysisSpec(_Table):
 
     @model_validator(mode="after")
     def _modal_is_linear(self):
-        if self.integrator == "modal" and self.formulation != "linear":
-            raise ValueError("integrator 'modal' needs formulation = 'linear'")
+        if self.integrator == "modal" and self.formulation not in LINEAR:
+            raise ValueError("integrator 'modal' needs formulation = 'linear' or 'pdelta'")
+        if self.formulation == "pdelta" and self.initial != "static":
+            raise ValueError("formulation 'pdelta' is linear about the static state: it needs initial = 'static'")
         return self
 
 
@@ -213,7 +218,7 @@ class OutputSpec(_Table):
         return periods
 
 
-Formulation = Literal["ancf", "linear"]
+Formulation = Literal["ancf", "linear", "pdelta"]
 Integrator = Literal["newmark", "hht", "central-difference", "modal"]
 
 
@@ -230,7 +235,7 @@ class StudySpec(_Table):
     over enough runs to last at least this long.
     """
 
-    formulations: list[Formulation] = ["ancf", "linear"]
+    formulations: list[Formulation] = ["ancf", "linear", "pdelta"]
     integrators: list[Integrator] = ["newmark", "hht", "central-difference", "modal"]
     dt: list[float] | None = None
     critical_fraction: list[float] = [0.9]

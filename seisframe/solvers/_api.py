@@ -37,7 +37,7 @@ def equilibrium(model, formulation, load_steps=10, tolerance=1e-10, max_iteratio
         raise SeisframeError(
             f"frame: the structure is a mechanism ({rigid} rigid-body mode{'s' * (rigid > 1)}): it cannot carry "
             "static loads; add supports, remove hinges, or use initial = \"undeformed\" for a dynamic run")
-    system = make_system(model, formulation)
+    system = make_system(model, "ancf" if formulation == "pdelta" else formulation)  # pdelta: the full statics
     out = np.zeros(model.n_coordinates)
     if not np.any(model.load):
         return out
@@ -49,7 +49,7 @@ def equilibrium(model, formulation, load_steps=10, tolerance=1e-10, max_iteratio
 
 def static_support_forces(model, formulation, u):
     """Reaction rows (N) of the static state u: the kernels' `support_forces` at rest, no ground motion."""
-    system = make_system(model, formulation)
+    system = make_system(model, formulation, state=u)
     out = np.zeros(len(system.reaction_load))
     rest = np.zeros_like(u)
     support_forces(system, u, rest, rest, 0.0, out)
@@ -158,7 +158,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     Parameters
     ----------
     model : seisframe.model.Model
-    formulation : {"ancf", "linear"}
+    formulation : {"ancf", "linear", "pdelta"}
     integrator : {"newmark", "hht", "central-difference", "modal"}
     outputs : Outputs
         What to record and how often.
@@ -188,14 +188,14 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         (n_runs, n_records, n_reaction_rows), with zero width for what was not asked, and ``status``
         (n_runs,) of str.
     """
-    system = make_system(model, formulation, alpha, beta, direction)
+    system = make_system(model, formulation, alpha, beta, direction, state=u0)
     ground = np.ascontiguousarray(ground, dtype=float)
     n_runs, n_samples = ground.shape
     n_records = (n_samples - 1) // outputs.every + 1
     out = _empty_records(n_runs, n_records, outputs, len(system.reaction_load), quantities)
     v0 = np.zeros_like(u0)
     workers = workers or os.cpu_count() or 1
-    if (formulation == "linear" and integrator in ("newmark", "hht", "central-difference")
+    if (formulation in ("linear", "pdelta") and integrator in ("newmark", "hht", "central-difference")
             and n_runs >= SMALL * workers):
         codes = _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers)
     else:
@@ -297,16 +297,17 @@ def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, toler
             return central_difference_run(system, outputs, ground, dt, u0, v0, *out)
         return run
     if integrator == "modal":
-        if formulation != "linear":
-            raise SeisframeError("analysis.integrator: 'modal' needs formulation = 'linear'")
-        omega, shapes, rigid = natural_modes(model.mass_matrix, model.stiffness)
+        if formulation not in ("linear", "pdelta"):
+            raise SeisframeError("analysis.integrator: 'modal' needs formulation = 'linear' or 'pdelta'")
+        stiffness = tangent_stiffness(model, formulation, u0)
+        omega, shapes, rigid = natural_modes(model.mass_matrix, stiffness)
         kept = np.ascontiguousarray(shapes[:, :modes])
         damping = alpha * model.mass_matrix + beta * model.bending_stiffness
         # about the static state K u_s = Q, so that a frame at rest is at u_s exactly whatever modes are
         # kept (the truncated ones are static); a mechanism has no static state: the load drives the modes
-        static = np.zeros_like(u0) if rigid else np.linalg.solve(model.stiffness, model.load)
-        load = model.load if rigid else np.zeros_like(model.load)
-        E11, E12, E13, G, H = modal_operators(kept, model.mass_matrix, damping, model.stiffness, load,
+        static = np.zeros_like(u0) if rigid else np.linalg.solve(stiffness, system.load)
+        load = system.load if rigid else np.zeros_like(system.load)
+        E11, E12, E13, G, H = modal_operators(kept, model.mass_matrix, damping, stiffness, load,
                                               system.ground_influence, dt)
         x0 = np.concatenate([kept.T @ model.mass_matrix @ (u0 - static), kept.T @ model.mass_matrix @ v0])
 

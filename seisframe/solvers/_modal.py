@@ -12,7 +12,8 @@ while a flexible mode of 64 elements a member is ~1e-9 (ω²_max grows as the el
 
 
 def tangent_stiffness(model, formulation, u=None):
-    """K_b + the axial tangent, N/m: at the reference (`linear`) or at the state u (`ancf`)."""
+    """K_b + the axial tangent, N/m: at the reference (`linear`) or at the state u (`ancf`, and
+    `pdelta`, which is linear about the static state with its geometric stiffness)."""
     if formulation == "linear" or u is None:
         return model.stiffness
     out = model.bending_stiffness.copy()

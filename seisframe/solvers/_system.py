@@ -31,24 +31,60 @@ def _band(matrix, bandwidth):
     return out
 
 
-def make_system(model, formulation, alpha=0.0, beta=0.0, direction="x") -> System:
+def _axial_tangent_rows(model, u):
+    """Rows of the axial tangent at the state u on the constrained position coordinates (the reaction
+    rows), over the free columns, N/m."""
+    from ._forces import _tangent_block
+
+    out = np.zeros((len(model.reaction_load), model.n_coordinates))
+    block = np.empty((2, 2))
+    rows, columns = model.element_reaction_index, model.element_position_index
+    for e in range(model.n_elements):
+        _tangent_block(u, columns, model.element_chord, model.element_length, model.element_axial_rigidity, e, block)
+        for a in range(4):
+            for b in range(4):
+                if rows[e, a] >= 0 and columns[e, b] >= 0:
+                    sign = 1.0 if (a < 2) == (b < 2) else -1.0
+                    out[rows[e, a], columns[e, b]] += sign * block[a % 2, b % 2]
+    return out
+
+
+def make_system(model, formulation, alpha=0.0, beta=0.0, direction="x", state=None) -> System:
     """Gather the kernel arrays of a model.
 
     Parameters
     ----------
     model : seisframe.model.Model
-    formulation : {"ancf", "linear"}
+    formulation : {"ancf", "linear", "pdelta"}
+        `pdelta` is linear about the static state `state`: the stiffness is the tangent there
+        (K_b and the geometric stiffness of its axial forces), the load ``K_t u_s`` and the reaction
+        rows are set so that at rest the state stays `state` and the reactions are its own.
     alpha, beta : float
         Rayleigh coefficients of ``C = αM + βK_b``, 1/s and s.
     direction : {"x", "y"}
         The ground motion's direction (y: a vertical component).
+    state : ndarray (n,), optional
+        The static state `pdelta` is linear about, m (ignored by the others).
     """
     influence, _, reaction_ground = model.ground(direction)
     nonlinear = formulation == "ancf"
-    stiffness = model.bending_stiffness if nonlinear else model.stiffness
+    load, reaction_load = model.load.copy(), model.reaction_load.copy()
+    if formulation == "pdelta":
+        from ._modal import tangent_stiffness
+        from ._record import support_forces
+
+        stiffness = tangent_stiffness(model, "pdelta", state)
+        reaction_stiffness = model.reaction_bending + _axial_tangent_rows(model, state)
+        at_rest = np.zeros(len(reaction_load))
+        rest = np.zeros_like(state)
+        support_forces(make_system(model, "ancf", direction=direction), state, rest, rest, 0.0, at_rest)
+        load = stiffness @ state
+        reaction_load = reaction_stiffness @ state - at_rest
+    else:
+        stiffness = model.bending_stiffness if nonlinear else model.stiffness
+        reaction_stiffness = model.reaction_bending if nonlinear else model.reaction_bending + model.reaction_axial
     damping = alpha * model.mass_matrix + beta * model.bending_stiffness
     bandwidth = model.half_bandwidth
-    reaction_stiffness = model.reaction_bending if nonlinear else model.reaction_bending + model.reaction_axial
     size = max(np.ptp(model.node_position, axis=0).max(), 1.0)
     return System(
         mass=_band(model.mass_matrix, bandwidth),
@@ -59,14 +95,14 @@ def make_system(model, formulation, alpha=0.0, beta=0.0, direction="x") -> Syste
         chord=model.element_chord,
         length=model.element_length,
         rigidity=model.element_axial_rigidity,
-        load=model.load.copy(),
+        load=load,
         ground_influence=influence.copy(),
         reaction_mass=np.ascontiguousarray(model.reaction_mass),
         reaction_damping=np.ascontiguousarray(alpha * model.reaction_mass + beta * model.reaction_bending),
         reaction_stiffness=np.ascontiguousarray(reaction_stiffness),
         reaction_index=model.element_reaction_index,
         reaction_ground=reaction_ground.copy(),
-        reaction_load=model.reaction_load.copy(),
+        reaction_load=reaction_load,
         divergence_limit=1e3 * size,
         force_rounding=16 * np.finfo(float).eps * np.abs(model.reference).max()
         * (model.element_axial_rigidity / model.element_length).max(),

@@ -18,7 +18,7 @@ class Setting:
 
     Attributes
     ----------
-    formulation : {"ancf", "linear"}
+    formulation : {"ancf", "linear", "pdelta"}
     integrator : {"newmark", "hht", "central-difference", "modal"}
     refinement : int
         Factor applied to every member's ``elements``.
@@ -44,8 +44,10 @@ def study_steps(spec, base_dt):
     return sorted(float(s) for s in steps)
 
 
-def _for_integrator(formulation, integrator, refinement, spec, steps, default_modes):
-    if integrator == "modal" and formulation != "linear":
+def _for_integrator(formulation, integrator, refinement, spec, steps, default_modes, static):
+    if integrator == "modal" and formulation not in ("linear", "pdelta"):
+        return []
+    if formulation == "pdelta" and not static:  # linear about the static state: there is none to start from
         return []
     if integrator == "central-difference":
         return [Setting(formulation, integrator, refinement, critical_fraction=float(f))
@@ -56,7 +58,7 @@ def _for_integrator(formulation, integrator, refinement, spec, steps, default_mo
     return [Setting(formulation, integrator, refinement, dt) for dt in steps]
 
 
-def expand_settings(spec, base_dt, default_modes=6):
+def expand_settings(spec, base_dt, default_modes=6, static=True):
     """Every setting of a ``[study]`` table, in the order formulation, integrator, mesh, step.
 
     Parameters
@@ -66,6 +68,8 @@ def expand_settings(spec, base_dt, default_modes=6):
         The campaign's step, s.
     default_modes : int
         Modes kept by the modal integrator when ``[study] modes`` is not given.
+    static : bool
+        The scene starts from its static state (``pdelta``, linear about it, needs one).
 
     Raises
     ------
@@ -76,7 +80,7 @@ def expand_settings(spec, base_dt, default_modes=6):
     settings = []
     for formulation, integrator, refinement in itertools.product(spec.formulations, spec.integrators,
                                                                  sorted(spec.refinement)):
-        settings += _for_integrator(formulation, integrator, refinement, spec, steps, default_modes)
+        settings += _for_integrator(formulation, integrator, refinement, spec, steps, default_modes, static)
     if not settings:
         raise SeisframeError("study: the grid is empty (integrator 'modal' needs formulation 'linear')")
     return settings

@@ -286,7 +286,8 @@ def run_study(campaign_file, progress=None) -> Study:
     """
     scene = prepare_scene(campaign_file)
     spec = scene.spec
-    settings = expand_settings(spec, scene.base_dt, scene.campaign.analysis.modes)
+    settings = expand_settings(spec, scene.base_dt, scene.campaign.analysis.modes,
+                               static=scene.campaign.analysis.initial == "static")
     total = len(settings) + 1
     reference = reference_solution(scene, study_steps(spec, scene.base_dt), spec.refinement)
     if progress:

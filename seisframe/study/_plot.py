@@ -8,7 +8,7 @@ __all__ = ["pareto_front", "plot_pareto", "MARKERS", "COLOURS"]
 MARKERS = {"newmark": "o", "hht": "s", "central-difference": "^", "modal": "D"}
 """Marker of each integrator."""
 
-COLOURS = {"ancf": "tab:blue", "linear": "tab:orange"}
+COLOURS = {"ancf": "tab:blue", "linear": "tab:orange", "pdelta": "tab:green"}
 """Colour of each formulation."""
 
 
