@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
-    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES", "SCALE_KINDS",
+    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS",
     "peak_name", "Measure", "MEASURES", "VARIABLES", "attributes",
 ]
 
@@ -64,6 +64,10 @@ SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
 """What the ``scale`` coordinate holds, by its attribute ``kind``."""
 
 
+DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at")
+"""What each run says of how it went, beside its status."""
+
+
 def peak_name(quantity: str) -> str:
     """The result variable of a quantity's peak: ``peak_displacement``."""
     return f"peak_{quantity}"
@@ -104,6 +108,9 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "spectrum": ("m/s^2", "5 %-damped pseudo-spectral acceleration of the unscaled input"),
     "status": ("1", "run status: ok, diverged or failed"),
     "run_key": ("1", "fingerprint of what the run depends on (model, damping, record, scale, analysis)"),
+    "newton_iterations": ("1", "most Newton updates a step of the run took (ancf newmark and hht; 0 elsewhere)"),
+    "newton_residual": ("1", "worst Newton residual the run accepted, relative to the force level (NaN: no Newton)"),
+    "stopped_at": ("s", "time of the first sample a run that is not ok did not reach (NaN: ok)"),
 }
 
 

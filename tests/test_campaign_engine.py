@@ -344,3 +344,30 @@ def test_a_step_coarser_than_the_record_says_so_and_the_result_keeps_what_the_fr
     assert plan == ["run plan: dt 0.05 s, 20 s (400 steps) a run, 8 run(s) = 2 variant(s) x 2 damping x "
                     "2 scale(s) x 1 record(s); linear newmark: implicit, unconditionally stable (average "
                     "acceleration: no numerical damping)"]
+
+
+def test_each_run_says_how_newton_went_and_when_a_run_stopped(tmp_path):
+    """ancf Newmark: the most Newton updates a step took and the worst residual accepted; a tolerance
+    below the axial force's rounding makes Newton stop where it stalls, and summary counts those runs
+    as marginal; one Newton update a step cannot converge: the run fails at the first step."""
+    cf = portal(tmp_path, records=("elcentro",), zeta="[0.05]", analysis='formulation = "ancf"\ntolerance = 1e-8')
+    report = run_campaign(cf, tmp_path / "ok.nc")
+    with xr.open_dataset(report.path) as ds:
+        assert (ds.status == "ok").all() and (ds.newton_iterations >= 1).all()
+        assert float(ds.newton_residual.max()) <= 1e-4  # below √tolerance, the stall rule's ceiling
+        assert np.isnan(ds.stopped_at).all() and ds.stopped_at.attrs["units"] == "s"
+        assert summarize(ds).marginal == int((ds.newton_residual > 1e-8).sum())
+    strict = portal(tmp_path, records=("elcentro",), zeta="[0.05]", name="strict.toml",
+                    analysis='formulation = "ancf"\ntolerance = 1e-15')
+    with xr.open_dataset(run_campaign(strict, tmp_path / "strict.nc").path) as ds:
+        summary = summarize(ds)
+        assert summary.marginal == ds.status.size and (ds.newton_residual > 1e-15).all()
+        assert any(line.startswith(f"marginal: {ds.status.size} ok runs") for line in summary.lines())
+    one = portal(tmp_path, records=("elcentro",), zeta="[0.05]", name="one.toml",
+                 analysis='formulation = "ancf"\nmax_iterations = 1\ninitial = "undeformed"')
+    with xr.open_dataset(run_campaign(one, tmp_path / "one.nc").path) as ds:
+        assert (ds.status == "failed").all()
+        np.testing.assert_allclose(ds.stopped_at.values, 0.01)  # the first step's sample was not reached
+    linear = run_campaign(portal(tmp_path, name="linear.toml"), tmp_path / "linear.nc")
+    with xr.open_dataset(linear.path) as ds:
+        assert np.isnan(ds.newton_residual).all() and (ds.newton_iterations == 0).all()

@@ -80,6 +80,9 @@ class BatchResult:
         NaN where the run is not ok.
     histories : dict of str to ndarray (runs, time, width, 2)
         Empty when the task asks for peaks only.
+    diagnostics : dict of str to ndarray (runs,)
+        ``newton_iterations``, ``newton_residual`` (see `run_many`) and ``stopped_at``: the time of the
+        first sample a run that is not ok did not reach, s (NaN for ok runs).
     """
 
     name: str
@@ -87,6 +90,7 @@ class BatchResult:
     status: np.ndarray
     peaks: dict
     histories: dict
+    diagnostics: dict
 
 
 def _by_support(model, rows):
@@ -123,4 +127,10 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
         peak = np.fmax.reduce(np.abs(h), axis=1) if h.shape[1] else np.full((n_runs, *h.shape[2:]), np.nan)
         peak[bad] = np.nan
         peaks[q] = peak
-    return BatchResult(name=task.name, keys=task.keys, status=status, peaks=peaks, histories=histories if task.histories else {})
+    first = next(iter(histories.values()))
+    lost = np.isnan(first).reshape(n_runs, first.shape[1], -1).any(axis=2)
+    stopped = np.where(bad & lost.any(axis=1), lost.argmax(axis=1) * task.dt * task.every, np.nan)
+    diagnostics = {"newton_iterations": result["newton_iterations"], "newton_residual": result["newton_residual"],
+                   "stopped_at": stopped}
+    return BatchResult(name=task.name, keys=task.keys, status=status, peaks=peaks,
+                       histories=histories if task.histories else {}, diagnostics=diagnostics)

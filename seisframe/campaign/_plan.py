@@ -21,7 +21,7 @@ import numpy as np
 from .. import __version__
 from .._jit import FASTMATH
 from ..store import DynamicResult, FrameInfo, RecordInfo
-from ..vocabulary import FAILED
+from ..vocabulary import DIAGNOSTICS, FAILED
 from ._batch import BatchTask
 from ._inputs import (DEFAULT_SPECTRUM_PERIODS, applied_measures, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
@@ -186,8 +186,8 @@ class DynamicPlan:
                     analysis=cv.analysis, every=self.every, quantities=self.quantities, histories=self.histories,
                     ground=ground, dt=self.dt, alpha=float(alpha), beta=float(beta))
 
-    def result(self, status, peaks) -> DynamicResult:
-        """The typed result of the campaign, with the runs' status and peaks."""
+    def result(self, status, peaks, diagnostics=None) -> DynamicResult:
+        """The typed result of the campaign, with the runs' status, peaks and diagnostics."""
         c = self.campaign
         info = frame_info(self.campaign_file, self.variants, self.nodes)
         out = DynamicResult(
@@ -200,6 +200,7 @@ class DynamicPlan:
             critical_step=self.critical_step, damping_ratio=self.damping_ratio,
             initial=np.array([at_nodes(v.model, self.nodes, v.initial) for v in self.variants]),
             processing=processing_note(c.processing, c.scale.time), run_key=self.keys, status=status, peaks=peaks,
+            diagnostics=diagnostics or {},
             unit_ground=self.unit if self.records else None)
         if self.records:
             periods = np.asarray(c.output.spectrum_periods or DEFAULT_SPECTRUM_PERIODS, dtype=float)
@@ -209,10 +210,11 @@ class DynamicPlan:
         return out
 
     def empty_outcome(self):
-        """Status ("failed" until a run says otherwise) and NaN peaks of the whole grid."""
+        """Status ("failed" until a run says otherwise), NaN peaks and diagnostics of the whole grid."""
         status = np.full(self.shape, FAILED, dtype=object)
         peaks = {q: np.full((*self.shape, self.width(q), 2), np.nan) for q in self.quantities}
-        return status, peaks
+        diagnostics = {k: np.full(self.shape, np.nan) for k in DIAGNOSTICS}
+        return status, peaks, diagnostics
 
 
 def _variant_digest(cv) -> str:

@@ -143,13 +143,15 @@ class _Outcome:
 
     def __init__(self, plan: DynamicPlan):
         self.plan = plan
-        self.status, self.peaks = plan.empty_outcome()
+        self.status, self.peaks, self.diagnostics = plan.empty_outcome()
 
-    def place(self, key, status, peaks):
+    def place(self, key, status, peaks, diagnostics):
         for at in self.plan.positions[key]:
             self.status[at] = status
             for q, value in peaks.items():
                 self.peaks[q][at] = value
+            for name, value in diagnostics.items():
+                self.diagnostics[name][at] = value
 
     def counts(self):
         values, counts = np.unique(self.status.astype(str), return_counts=True)
@@ -178,30 +180,31 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
         found, discarded = finished_runs.finished(wanted)
         todo = [k for k in plan.positions if k not in found]
         progress.planned(len(wanted), len(found), discarded)
-        result = plan.result(outcome.status, outcome.peaks)  # status and peaks are filled in place
+        result = plan.result(outcome.status, outcome.peaks, outcome.diagnostics)  # filled in place
         out = store.ResultFile(result, target, finished_runs.folder / "result.nc.tmp")
 
-        def place(key, status, peaks, histories):
-            outcome.place(key, status, peaks)
+        def place(key, status, peaks, histories, diagnostics):
+            outcome.place(key, status, peaks, diagnostics)
             if histories:
                 for at in plan.positions[key]:
                     out.write(at, histories)
 
         def keep(batch):
-            finished_runs.save(batch.name, batch.keys, batch.status, batch.peaks, batch.histories)
+            finished_runs.save(batch.name, batch.keys, batch.status, batch.peaks, batch.histories, batch.diagnostics)
             for row, key in enumerate(batch.keys):
                 place(key, batch.status[row], {q: v[row] for q, v in batch.peaks.items()},
-                      {q: v[row] for q, v in batch.histories.items()})
+                      {q: v[row] for q, v in batch.histories.items()},
+                      {k: v[row] for k, v in batch.diagnostics.items()})
             progress.advance(len(batch.keys), batch.status)
 
         try:
             if todo:
                 _compile(plan, progress)  # Ctrl-C as usual: no file is written meanwhile
             with interrupts_at_safe_points() as check:
-                for run, status, peaks, histories in read_finished(list(found.values()), plan.quantities,
-                                                                   plan.histories):
+                for run, status, peaks, histories, diagnostics in read_finished(
+                        list(found.values()), plan.quantities, plan.histories):
                     check()
-                    place(run.key, status, peaks, histories)
+                    place(run.key, status, peaks, histories, diagnostics)
                 if todo:
                     size = batch_size or plan.batch_size(_workers(workers, scheduler), len(todo))
                     execute(plan.tasks(todo, size), keep, workers=workers, scheduler=scheduler, check=check)

@@ -185,8 +185,10 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     -------
     dict
         ``displacement``, ``velocity``, ``acceleration`` (n_runs, n_records, n_outputs), ``reaction``
-        (n_runs, n_records, n_reaction_rows), with zero width for what was not asked, and ``status``
-        (n_runs,) of str.
+        (n_runs, n_records, n_reaction_rows), with zero width for what was not asked, ``status``
+        (n_runs,) of str, and for `ancf` Newmark and HHT ``newton_iterations`` (the most Newton updates
+        a step took; 0 elsewhere) and ``newton_residual`` (the worst residual accepted, relative to the
+        force level; NaN elsewhere).
     """
     system = make_system(model, formulation, alpha, beta, direction, state=u0)
     ground = np.ascontiguousarray(ground, dtype=float)
@@ -195,15 +197,19 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     out = _empty_records(n_runs, n_records, outputs, len(system.reaction_load), quantities)
     v0 = np.zeros_like(u0)
     workers = workers or os.cpu_count() or 1
+    newton = np.zeros((n_runs, 2))
     if (formulation in ("linear", "pdelta") and integrator in ("newmark", "hht", "central-difference")
             and n_runs >= SMALL * workers):
         codes = _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers)
     else:
         codes = _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt, u0, v0, alpha, beta,
-                                hht_alpha, tolerance, max_iterations, modes, out, workers)
+                                hht_alpha, tolerance, max_iterations, modes, out, workers, newton)
     names = ("displacement", "velocity", "acceleration", "reaction")
     result = dict(zip(names, out))
     result["status"] = np.array([STATUS[c] for c in codes])
+    uses_newton = formulation == "ancf" and integrator in ("newmark", "hht")
+    result["newton_iterations"] = newton[:, 0].astype(np.int64)
+    result["newton_residual"] = newton[:, 1] if uses_newton else np.full(n_runs, np.nan)
     return result
 
 
@@ -264,15 +270,16 @@ def _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out
 
 
 def _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt, u0, v0, alpha, beta, hht_alpha,
-                    tolerance, max_iterations, modes, out, workers):
-    """Each run by its one-run kernel (`ancf`, modal superposition), the runs spread over threads."""
+                    tolerance, max_iterations, modes, out, workers, newton):
+    """Each run by its one-run kernel (`ancf`, modal superposition), the runs spread over threads;
+    `newton` (runs, 2) receives each implicit run's Newton record."""
     n_runs = ground.shape[0]
     run = _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, tolerance, max_iterations,
                   modes, formulation)
     codes = np.zeros(n_runs, dtype=np.int64)
 
     def one(r):
-        codes[r] = run(system, outputs, ground[r], *(o[r] for o in out))
+        codes[r] = run(system, outputs, ground[r], newton[r], *(o[r] for o in out))
 
     if n_runs == 1 or workers == 1:
         for r in range(n_runs):
@@ -289,11 +296,11 @@ def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, toler
     if integrator in ("newmark", "hht"):
         a = 0.0 if integrator == "newmark" else hht_alpha
 
-        def run(system, outputs, ground, *out):
-            return implicit_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations, *out)
+        def run(system, outputs, ground, newton, *out):
+            return implicit_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations, *out, newton)
         return run
     if integrator == "central-difference":
-        def run(system, outputs, ground, *out):
+        def run(system, outputs, ground, newton, *out):
             return central_difference_run(system, outputs, ground, dt, u0, v0, *out)
         return run
     if integrator == "modal":
@@ -311,7 +318,7 @@ def _kernel(model, system, integrator, dt, u0, v0, alpha, beta, hht_alpha, toler
                                               system.ground_influence, dt)
         x0 = np.concatenate([kept.T @ model.mass_matrix @ (u0 - static), kept.T @ model.mass_matrix @ v0])
 
-        def run(system, outputs, ground, *out):
+        def run(system, outputs, ground, newton, *out):
             return modal_run(system, outputs, ground, kept, E11, E12, E13, G, H, x0, static, *out)
         return run
     raise SeisframeError(f"analysis.integrator: unknown integrator {integrator!r}")

@@ -84,7 +84,7 @@ def _norm(x):
 
 @jit
 def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations,
-                 displacement, velocity, acceleration, reaction):
+                 displacement, velocity, acceleration, reaction, newton):
     """One dynamic run by HHT-α (α = 0: Newmark average acceleration).
 
     Parameters
@@ -109,6 +109,9 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
         Filled with relative displacement, relative velocity and absolute acceleration.
     reaction : ndarray (n_records, n_reaction_rows)
         Filled with support forces, N.
+    newton : ndarray (2,)
+        Receives, for `ancf`, the most Newton updates a step took and the worst residual accepted,
+        relative to the force level (above `tolerance` where Newton stalled at its rounding floor).
 
     Returns
     -------
@@ -164,6 +167,8 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
                 size = _norm(residual)
                 if newton_done(size, previous, tolerance, scale, system.force_rounding):
                     converged = True
+                    newton[0] = max(newton[0], iteration)
+                    newton[1] = max(newton[1], size / scale)
                     break
                 previous = size
                 if not _jacobian(system, u1, c0, (1 + alpha) * c1, 1 + alpha, jacobian):

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import SeisframeError
-from ..vocabulary import peak_name
+from ..vocabulary import DIAGNOSTICS, peak_name
 
 __all__ = ["checkpoint_folder", "RunStore", "Finished"]
 
@@ -101,7 +101,7 @@ class RunStore:
         """The checkpoint's piece files."""
         return sorted(self.folder.glob("*.npz"))
 
-    def save(self, name, keys, status, peaks, histories=None):
+    def save(self, name, keys, status, peaks, histories=None, diagnostics=None):
         """Keep a finished batch at once (whole or not at all).
 
         Parameters
@@ -111,10 +111,12 @@ class RunStore:
         keys, status : ndarray (runs,) of str
         peaks : dict of str to ndarray (runs, width, 2)
         histories : dict of str to ndarray (runs, time, width, 2), optional
+        diagnostics : dict of str to ndarray (runs,), optional
         """
         arrays = {"keys": np.asarray(keys, dtype=str), "status": np.asarray(status, dtype=str)}
         arrays.update({peak_name(q): v for q, v in peaks.items()})
         arrays.update({f"history_{q}": v for q, v in (histories or {}).items()})
+        arrays.update({f"diagnostic_{k}": v for k, v in (diagnostics or {}).items()})
         path = self.folder / f"{name}.npz"
         tmp = self.folder / f"{name}.npz.tmp"  # not a piece until renamed
         with open(tmp, "wb") as handle:
@@ -181,9 +183,10 @@ def read_finished(finished: list, quantities, histories: bool):
 
     Yields
     ------
-    (Finished, str, dict, dict)
-        The run, its status, its peaks (quantity: (width, 2)) and its histories (quantity: (time,
-        width, 2), empty unless `histories`).
+    (Finished, str, dict, dict, dict)
+        The run, its status, its peaks (quantity: (width, 2)), its histories (quantity: (time,
+        width, 2), empty unless `histories`) and its diagnostics (`DIAGNOSTICS`: NaN where a file
+        made before them has none).
     """
     by_source = {}
     for f in finished:
@@ -200,8 +203,11 @@ def _read_piece_runs(path, runs, quantities, histories):
         status = data["status"].astype(str)
         peaks = {q: data[peak_name(q)] for q in quantities}
         history = {q: data[f"history_{q}"] for q in quantities} if histories else {}
+        diagnostics = {k: data[f"diagnostic_{k}"] if f"diagnostic_{k}" in data.files else np.full(len(status), np.nan)
+                       for k in DIAGNOSTICS}
     for f in runs:
-        yield f, status[f.at], {q: v[f.at] for q, v in peaks.items()}, {q: v[f.at] for q, v in history.items()}
+        yield (f, status[f.at], {q: v[f.at] for q, v in peaks.items()}, {q: v[f.at] for q, v in history.items()},
+               {k: v[f.at] for k, v in diagnostics.items()})
 
 
 def _read_result_runs(path, runs, quantities, histories):
@@ -212,7 +218,9 @@ def _read_result_runs(path, runs, quantities, histories):
         shape = nc.variables["run_key"].shape
         status = np.asarray(nc.variables["status"][...]).astype(str).reshape(shape)
         peaks = {q: np.asarray(nc.variables[peak_name(q)][...]) for q in quantities}
+        diagnostics = {k: np.asarray(nc.variables[k][...]) if k in nc.variables else np.full(shape, np.nan)
+                       for k in DIAGNOSTICS}
         for f in runs:
             at = tuple(int(i) for i in f.at)
             history = {q: np.asarray(nc.variables[q][at]) for q in quantities} if histories else {}
-            yield f, status[at], {q: v[at] for q, v in peaks.items()}, history
+            yield f, status[at], {q: v[at] for q, v in peaks.items()}, history, {k: v[at] for k, v in diagnostics.items()}

@@ -141,6 +141,9 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
                             attributes(peak_name(q)))
     ds["status"] = (run, _squeeze(result, result.status).astype(str), {"long_name": attributes("status")["long_name"]})
     ds["run_key"] = (run, _squeeze(result, result.run_key).astype(str), attributes("run_key"))
+    for name, values in result.diagnostics.items():
+        ds[name] = (run, _squeeze(result, values), attributes(name))
+    ds.attrs["newton_tolerance"] = result.frame.analysis.tolerance
     ds["rayleigh_alpha"] = (("variant", "damping"), result.rayleigh_alpha, attributes("rayleigh_alpha"))
     ds["rayleigh_beta"] = (("variant", "damping"), result.rayleigh_beta, attributes("rayleigh_beta"))
     ds["damping_ratio"] = (("variant", "damping", "mode"), result.damping_ratio, attributes("damping_ratio"))

@@ -30,6 +30,11 @@ class Summary:
         median over the records of the ok runs (NaN peaks of the others are left out).
     left_out : int
         Runs not ok, left out of the medians.
+    marginal : int
+        Ok runs whose Newton accepted a residual above the tolerance (where it stalled at its rounding
+        floor): their ``newton_residual`` says how far.
+    tolerance : float
+        The Newton tolerance of the campaign (relative to the force level).
     """
 
     header: str
@@ -38,12 +43,17 @@ class Summary:
     frequencies: np.ndarray = field(default_factory=lambda: np.empty(0))
     peaks: dict = field(default_factory=dict)
     left_out: int = 0
+    marginal: int = 0
+    tolerance: float = float("nan")
 
     def lines(self):
         """The summary as text lines (what ``seisframe summary`` prints)."""
         out = [self.header, "axes: " + ", ".join(f"{k} {v}" for k, v in self.sizes.items())]
         if self.statuses:
             out.append("runs: " + ", ".join(f"{n} {s}" for s, n in self.statuses.items()))
+        if self.marginal:
+            out.append(f"marginal: {self.marginal} ok runs accepted a Newton residual above the tolerance "
+                       f"{self.tolerance:g} of the force level, where Newton stalled (newton_residual says how far)")
         if self.frequencies.size:
             out.append("first frequencies (Hz), variant 0: " + " ".join(f"{f:.4g}" for f in self.frequencies))
         for name, table in self.peaks.items():
@@ -83,9 +93,14 @@ def summarize(ds: xr.Dataset) -> Summary:
             peak = ds[name].where(ds.status.astype(str) == OK) if "status" in ds else ds[name]
             peaks[name] = _peak_table(peak)
     frequencies = ds.frequency.values[0] if "frequency" in ds else np.empty(0)
+    tolerance = float(ds.attrs.get("newton_tolerance", np.nan))
+    marginal = 0
+    if "newton_residual" in ds and "status" in ds:
+        accepted = ds.newton_residual.where(ds.status.astype(str) == OK)
+        marginal = int((accepted > tolerance).sum())
     first = [*RUN_DIMS, "time", "node", "support", "axis", "mode", "period"]
     names = sorted((d for d in ds.sizes if d not in LAYOUT_DIMS),
                    key=lambda d: first.index(d) if d in first else len(first))
     sizes = {d: ds.sizes[d] for d in names}
     return Summary(header=header, sizes=sizes, statuses=statuses, frequencies=frequencies, peaks=peaks,
-                   left_out=sum(n for s, n in statuses.items() if s != OK))
+                   left_out=sum(n for s, n in statuses.items() if s != OK), marginal=marginal, tolerance=tolerance)

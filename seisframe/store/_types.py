@@ -165,6 +165,8 @@ class DynamicResult:
     status : ndarray of str, the run grid's shape
     peaks : dict of str to ndarray (run grid, node or support, 2)
         Peak absolute value of each quantity; NaN where the run is not ok.
+    diagnostics : dict of str to ndarray (run grid)
+        How each run went (`seisframe.vocabulary.DIAGNOSTICS`).
     unit_ground : ndarray (record, n_steps + 1)
         Each record on the analysis grid, unscaled, m/s^2.
     measures : dict of str to ndarray (record,)
@@ -199,6 +201,7 @@ class DynamicResult:
     run_key: np.ndarray
     status: np.ndarray
     peaks: dict = field(default_factory=dict)
+    diagnostics: dict = field(default_factory=dict)
     unit_ground: np.ndarray | None = None
     measures: dict = field(default_factory=dict)
     applied_measures: dict = field(default_factory=dict)
