@@ -64,8 +64,8 @@ SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
 """What the ``scale`` coordinate holds, by its attribute ``kind``."""
 
 
-DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at")
-"""What each run says of how it went, beside its status."""
+DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reason")
+"""What each run says of how it went, beside its status (`stop_reason` is text, the others numbers)."""
 
 
 def peak_name(quantity: str) -> str:
@@ -111,6 +111,7 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "newton_iterations": ("1", "most Newton updates a step of the run took (ancf newmark and hht; 0 elsewhere)"),
     "newton_residual": ("1", "worst Newton residual the run accepted, relative to the force level (NaN: no Newton)"),
     "stopped_at": ("s", "time of the first sample a run that is not ok did not reach (NaN: ok)"),
+    "stop_reason": ("1", "why a run that is not ok stopped: runaway displacement, non-finite state, Newton"),
 }
 
 

@@ -25,7 +25,7 @@ from seisframe.solvers._linalg import band_ldlt_factor, band_ldlt_solve, band_ma
 QUANTITIES = ("displacement", "velocity", "acceleration", "reaction")
 EVERY = 3
 HHT = -0.1
-STATUS = {0: "ok", 1: "diverged", 2: "failed"}
+STATUS = {0: "ok", 1: "diverged", 2: "failed", 3: "diverged"}  # 3: a non-finite state
 
 
 def _portal():

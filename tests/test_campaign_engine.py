@@ -109,6 +109,8 @@ def test_a_run_that_diverges_in_a_batch_leaves_its_neighbours_intact(tmp_path):
         assert (ds.status.sel(scale=1e12) == "diverged").all() and (ds.status.sel(scale=1.0) == "ok").all()
         assert np.isnan(ds.peak_displacement.sel(scale=1e12)).all()  # FORMATS.md: NaN peaks of runs not ok
         assert np.isnan(ds.displacement.sel(scale=1e12).isel(time=-1)).all()
+        assert set(ds.stop_reason.sel(scale=1e12).values.ravel()) == {"runaway displacement"}
+        assert (ds.stopped_at.sel(scale=1e12) > 0).all() and np.isnan(ds.stopped_at.sel(scale=1.0)).all()
         same(ds.sel(scale=[1.0]), ok, ["displacement", "peak_displacement", "reaction"])
         # statistics are over the ok runs, and say how many were left out
         summary = summarize(ds)
@@ -368,6 +370,27 @@ def test_each_run_says_how_newton_went_and_when_a_run_stopped(tmp_path):
     with xr.open_dataset(run_campaign(one, tmp_path / "one.nc").path) as ds:
         assert (ds.status == "failed").all()
         np.testing.assert_allclose(ds.stopped_at.values, 0.01)  # the first step's sample was not reached
+        assert (ds.stop_reason == "Newton did not converge (or a singular matrix)").all()
     linear = run_campaign(portal(tmp_path, name="linear.toml"), tmp_path / "linear.nc")
     with xr.open_dataset(linear.path) as ds:
         assert np.isnan(ds.newton_residual).all() and (ds.newton_iterations == 0).all()
+        assert (ds.stop_reason == "").all()
+
+
+@pytest.mark.parametrize("formulation, integrator", [("linear", "newmark"), ("ancf", "newmark"),
+                                                     ("linear", "central-difference")])
+def test_why_a_run_stopped(formulation, integrator):
+    """A non-finite ground sample makes a non-finite state; a huge one a runaway displacement; in a
+    batch of linear runs (batched kernel) and one run at a time (ancf) alike."""
+    from seisframe.solvers import make_outputs, run_many
+    from test_modal_start import portal as portal_model
+
+    model = portal_model(elements=2)
+    ground = np.zeros((8, 201))
+    ground[1, 50] = np.nan
+    ground[2, 50:] = 1e15
+    dt = 0.001 if integrator == "newmark" else 2e-6
+    out = run_many(model, formulation, integrator, make_outputs(model, ["B"]), ground, dt,
+                   np.zeros(model.n_coordinates), workers=1)
+    assert list(out["status"][:3]) == ["ok", "diverged", "diverged"]
+    assert list(out["stop_reason"][:3]) == ["", "non-finite state", "runaway displacement"]

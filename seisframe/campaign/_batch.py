@@ -81,8 +81,8 @@ class BatchResult:
     histories : dict of str to ndarray (runs, time, width, 2)
         Empty when the task asks for peaks only.
     diagnostics : dict of str to ndarray (runs,)
-        ``newton_iterations``, ``newton_residual`` (see `run_many`) and ``stopped_at``: the time of the
-        first sample a run that is not ok did not reach, s (NaN for ok runs).
+        ``newton_iterations``, ``newton_residual``, ``stop_reason`` (see `run_many`) and ``stopped_at``:
+        the time of the first sample a run that is not ok did not reach, s (NaN for ok runs).
     """
 
     name: str
@@ -131,6 +131,6 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
     lost = np.isnan(first).reshape(n_runs, first.shape[1], -1).any(axis=2)
     stopped = np.where(bad & lost.any(axis=1), lost.argmax(axis=1) * task.dt * task.every, np.nan)
     diagnostics = {"newton_iterations": result["newton_iterations"], "newton_residual": result["newton_residual"],
-                   "stopped_at": stopped}
+                   "stopped_at": stopped, "stop_reason": np.asarray(result["stop_reason"]).astype(str)}
     return BatchResult(name=task.name, keys=task.keys, status=status, peaks=peaks,
                        histories=histories if task.histories else {}, diagnostics=diagnostics)

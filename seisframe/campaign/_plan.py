@@ -213,7 +213,8 @@ class DynamicPlan:
         """Status ("failed" until a run says otherwise), NaN peaks and diagnostics of the whole grid."""
         status = np.full(self.shape, FAILED, dtype=object)
         peaks = {q: np.full((*self.shape, self.width(q), 2), np.nan) for q in self.quantities}
-        diagnostics = {k: np.full(self.shape, np.nan) for k in DIAGNOSTICS}
+        diagnostics = {k: np.full(self.shape, "", dtype=object) if k == "stop_reason" else np.full(self.shape, np.nan)
+                       for k in DIAGNOSTICS}
         return status, peaks, diagnostics
 
 

@@ -20,8 +20,11 @@ from ._system import make_system
 __all__ = ["STATUS", "equilibrium", "static_support_forces", "rayleigh_coefficients", "modal_damping_ratios",
            "critical_step", "run_many"]
 
-STATUS = STATUSES
-"""The meaning of a kernel's return code (its index)."""
+STATUS = (*STATUSES, STATUSES[1])
+"""The status of a kernel's return code (its index): ok, diverged, failed, diverged."""
+
+STOP_REASONS = ("", "runaway displacement", "Newton did not converge (or a singular matrix)", "non-finite state")
+"""Why a run stopped, by return code."""
 
 
 def equilibrium(model, formulation, load_steps=10, tolerance=1e-10, max_iterations=30):
@@ -207,6 +210,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     names = ("displacement", "velocity", "acceleration", "reaction")
     result = dict(zip(names, out))
     result["status"] = np.array([STATUS[c] for c in codes])
+    result["stop_reason"] = np.array([STOP_REASONS[c] for c in codes])
     uses_newton = formulation == "ancf" and integrator in ("newmark", "hht")
     result["newton_iterations"] = newton[:, 0].astype(np.int64)
     result["newton_residual"] = newton[:, 1] if uses_newton else np.full(n_runs, np.nan)

@@ -28,9 +28,11 @@ Each run keeps its own status. A run that diverges (a non-finite displacement, o
 `mark_lost`, and leaves the batch: the last live column takes its place (``slot`` maps columns to
 runs), so the remaining runs step on, untouched, and a batch whose runs are all lost stops.
 """
+import math
+
 import numpy as np
 
-from ._implicit import DIVERGED, FAILED, OK, initial_acceleration
+from ._implicit import DIVERGED, FAILED, NON_FINITE, OK, initial_acceleration
 from ._linalg import band_add, band_ldlt_factor
 from ._record import mark_lost
 from .._jit import jit
@@ -303,6 +305,10 @@ def _drop(k, bad, slot, m, states, displacement, velocity, acceleration, reactio
         r = slot[c]
         mark_lost(min(k, displacement.shape[1]), displacement[r], velocity[r], acceleration[r], reaction[r])
         status[r] = DIVERGED
+        for i in range(states[0].shape[0]):  # the displacement: a non-finite state, or a runaway
+            if not math.isfinite(states[0][i, c]):
+                status[r] = NON_FINITE
+                break
         last = m - 1
         for s in states:
             for i in range(s.shape[0]):

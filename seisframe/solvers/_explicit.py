@@ -10,7 +10,7 @@ import numpy as np
 from ._forces import internal_force
 from ._implicit import DIVERGED, FAILED, OK, initial_acceleration
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec_add
-from ._record import effective_load, is_diverged, mark_lost, record_state
+from ._record import divergence_code, effective_load, is_diverged, mark_lost, record_state
 from .._jit import jit
 
 __all__ = ["central_difference_run"]
@@ -56,5 +56,5 @@ def central_difference_run(system, outputs, ground_acceleration, dt, u0, v0, dis
         if is_diverged(u, system.divergence_limit):
             k = (step + 1) // outputs.every + ((step + 1) % outputs.every > 0)
             mark_lost(min(k, displacement.shape[0]), displacement, velocity, acceleration, reaction)
-            return DIVERGED
+            return divergence_code(u)
     return OK

@@ -13,12 +13,14 @@ import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
-from ._record import effective_load, is_diverged, mark_lost, record_state
+from ._record import divergence_code, effective_load, is_diverged, mark_lost, record_state
 from .._jit import jit
 
 __all__ = ["hht_parameters", "implicit_run", "initial_acceleration"]
 
-OK, DIVERGED, FAILED = 0, 1, 2
+OK, DIVERGED, FAILED, NON_FINITE = 0, 1, 2, 3
+"""Return codes: diverged is a runaway displacement, non-finite a state with NaN or inf (both the
+status `diverged`); failed: Newton did not converge, or a matrix was singular."""
 
 
 def hht_parameters(alpha):
@@ -76,9 +78,13 @@ def newton_done(size, previous, tolerance, scale, rounding):
 
 @jit
 def _norm(x):
+    """Largest |x_i|; NaN if x holds a NaN (``max`` would skip it, and Newton accept a NaN residual)."""
     m = 0.0
     for i in range(x.shape[0]):
-        m = max(m, abs(x[i]))
+        a = abs(x[i])
+        if a != a:
+            return a
+        m = max(m, a)
     return m
 
 
@@ -116,7 +122,8 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
     Returns
     -------
     int
-        0 ok, 1 diverged (non-finite or runaway displacement), 2 failed (Newton or a singular matrix).
+        0 ok, 1 diverged (runaway displacement), 2 failed (Newton or a singular matrix), 3 diverged
+        (non-finite state).
     """
     n = u0.shape[0]
     gamma = 0.5 - alpha
@@ -165,6 +172,10 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
                 residual[i] += work[i]
             if system.nonlinear:
                 size = _norm(residual)
+                if not math.isfinite(size):  # a non-finite load or state: no Newton can mend it
+                    mark_lost(step // outputs.every + (step % outputs.every > 0), displacement, velocity,
+                              acceleration, reaction)
+                    return NON_FINITE
                 if newton_done(size, previous, tolerance, scale, system.force_rounding):
                     converged = True
                     newton[0] = max(newton[0], iteration)
@@ -189,7 +200,7 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
         a, a1 = a1, a
         if is_diverged(u, system.divergence_limit):
             mark_lost(step // outputs.every + (step % outputs.every > 0), displacement, velocity, acceleration, reaction)
-            return DIVERGED
+            return divergence_code(u)
         if not converged:
             mark_lost(step // outputs.every + (step % outputs.every > 0), displacement, velocity, acceleration, reaction)
             return FAILED

@@ -17,7 +17,7 @@ mechanism (K singular) has no static state; its load then enters through ΦᵀQ 
 """
 import numpy as np
 
-from ._record import is_diverged, record_state
+from ._record import divergence_code, is_diverged, record_state
 from .._jit import jit
 
 __all__ = ["modal_operators", "modal_run"]
@@ -93,7 +93,7 @@ def modal_run(system, outputs, ground_acceleration, modes, E11, E12, E13, G, H, 
                     v[i] += modes[i, j] * x[m + j]
                     a[i] += modes[i, j] * eta_dd[j]
             if is_diverged(u, system.divergence_limit):
-                return 1
+                return divergence_code(u)
             record_state(system, outputs, step // outputs.every, u, v, a, p[1], displacement, velocity,
                          acceleration, reaction)
         if step == n_steps:

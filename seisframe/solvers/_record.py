@@ -1,10 +1,12 @@
 """Recording one state into the preallocated output arrays (shared by every stepper)."""
+import math
+
 import numpy as np
 
 from ._forces import add_axial_force
 from .._jit import jit
 
-__all__ = ["record_state", "mark_lost", "is_diverged", "effective_load", "support_forces"]
+__all__ = ["record_state", "mark_lost", "is_diverged", "divergence_code", "effective_load", "support_forces"]
 
 
 
@@ -68,3 +70,13 @@ def is_diverged(u, limit):
         if not (abs(u[i]) <= limit):
             return True
     return False
+
+
+@jit
+def divergence_code(u):
+    """The return code of a run lost at the state u: 3 when u holds a non-finite value, else 1 (a
+    finite displacement beyond the divergence limit: a runaway)."""
+    for i in range(u.shape[0]):
+        if not math.isfinite(u[i]):
+            return 3
+    return 1

@@ -198,12 +198,17 @@ def read_finished(finished: list, quantities, histories: bool):
             yield from _read_piece_runs(source, runs, quantities, histories)
 
 
+def _missing(name, shape):
+    """A diagnostic a file made before it has no value for: NaN, or no text."""
+    return np.full(shape, "", dtype=object) if name == "stop_reason" else np.full(shape, np.nan)
+
+
 def _read_piece_runs(path, runs, quantities, histories):
     with np.load(path, allow_pickle=False) as data:
         status = data["status"].astype(str)
         peaks = {q: data[peak_name(q)] for q in quantities}
         history = {q: data[f"history_{q}"] for q in quantities} if histories else {}
-        diagnostics = {k: data[f"diagnostic_{k}"] if f"diagnostic_{k}" in data.files else np.full(len(status), np.nan)
+        diagnostics = {k: data[f"diagnostic_{k}"] if f"diagnostic_{k}" in data.files else _missing(k, len(status))
                        for k in DIAGNOSTICS}
     for f in runs:
         yield (f, status[f.at], {q: v[f.at] for q, v in peaks.items()}, {q: v[f.at] for q, v in history.items()},
@@ -218,7 +223,7 @@ def _read_result_runs(path, runs, quantities, histories):
         shape = nc.variables["run_key"].shape
         status = np.asarray(nc.variables["status"][...]).astype(str).reshape(shape)
         peaks = {q: np.asarray(nc.variables[peak_name(q)][...]) for q in quantities}
-        diagnostics = {k: np.asarray(nc.variables[k][...]) if k in nc.variables else np.full(shape, np.nan)
+        diagnostics = {k: np.asarray(nc.variables[k][...]) if k in nc.variables else _missing(k, shape)
                        for k in DIAGNOSTICS}
         for f in runs:
             at = tuple(int(i) for i in f.at)

@@ -142,7 +142,8 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
     ds["status"] = (run, _squeeze(result, result.status).astype(str), {"long_name": attributes("status")["long_name"]})
     ds["run_key"] = (run, _squeeze(result, result.run_key).astype(str), attributes("run_key"))
     for name, values in result.diagnostics.items():
-        ds[name] = (run, _squeeze(result, values), attributes(name))
+        values = _squeeze(result, values)
+        ds[name] = (run, values.astype(str) if values.dtype == object else values, attributes(name))
     ds.attrs["newton_tolerance"] = result.frame.analysis.tolerance
     ds["rayleigh_alpha"] = (("variant", "damping"), result.rayleigh_alpha, attributes("rayleigh_alpha"))
     ds["rayleigh_beta"] = (("variant", "damping"), result.rayleigh_beta, attributes("rayleigh_beta"))
