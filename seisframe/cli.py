@@ -211,7 +211,7 @@ def summary(result: Path = typer.Argument(..., help="A result file written by se
 def plot(
     result: Path = typer.Argument(..., help="A result file written by seisframe run."),
     kind: str = typer.Argument(..., help="history | ida | spectrum | shape | modes."),
-    output: Optional[Path] = typer.Option(None, "-o", "--output", help="The PNG (default: <result stem>-<kind>.png beside it)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="The figure, .png, .svg or .pdf by its name (default: <result stem>-<kind>.png beside it)."),
     quantity: str = typer.Option("displacement", "--quantity", help="history, ida: displacement | velocity | acceleration | reaction."),
     node: Optional[str] = typer.Option(None, "--node", help="history, ida: the node (default: the largest peak)."),
     support: Optional[str] = typer.Option(None, "--support", help="history, ida of reaction: the support (default: the largest peak)."),

@@ -199,7 +199,7 @@ def test_matplotlib_is_imported_only_to_draw():
     ("all", ("shape", "--magnify", "-1"), "--magnify -1"),
     ("all", ("modes",), "modes: needs a modal result"),
     ("all", ("history", "--size", "big"), "--size 'big'"),
-    ("all", ("history", "-o", "plot.pdf"), "writes PNG files"),
+    ("all", ("history", "-o", "plot.eps"), "writes PNG, SVG or PDF files"),
     ("modal", ("ida",), "ida: needs records and a scale axis"),
     ("modal", ("history",), "has no response histories"),
     ("modal", ("spectrum",), "spectrum: needs the records' spectrum"),
@@ -217,3 +217,11 @@ def test_a_mistake_is_one_line(tmp_path, results, which, args, expected):
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0], done.stderr
     assert out.read_bytes() == b"a good plot from before"
+
+
+@pytest.mark.parametrize("suffix, magic", [(".png", b"\x89PNG"), (".svg", b"<?xml"), (".pdf", b"%PDF")])
+def test_the_output_format_follows_the_extension(results, tmp_path, suffix, magic):
+    out = tmp_path / f"shape{suffix}"
+    result = run_cli("plot", results["all"], "shape", "-o", out)
+    assert result.exit_code == 0, result.output
+    assert out.read_bytes().startswith(magic)

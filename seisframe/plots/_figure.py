@@ -81,20 +81,26 @@ def tidy(fig, labels=9, ticks=8):
     return fig
 
 
+FORMATS = ("png", "svg", "pdf")
+"""What ``seisframe plot`` writes, by the output's extension."""
+
+
 def save_figure(fig, path):
-    """Write `fig` as a PNG atomically: a temporary file beside the target, renamed over it when complete.
+    """Write `fig` atomically in the format its name ends in (PNG, SVG, PDF): a temporary file beside
+    the target, renamed over it when complete.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
     path : str or Path
-        Ending in ``.png``; its folder is made if missing.
+        Ending in ``.png``, ``.svg`` or ``.pdf``; its folder is made if missing.
 
     Returns
     -------
     Path
     """
     path = Path(path)
-    if path.suffix.lower() != ".png":
-        raise SeisframeError(f"{path}: seisframe plot writes PNG files (name it *.png)")
-    return write_atomically(path, lambda tmp: fig.savefig(tmp, format="png", dpi=DPI), "plot")
+    kind = path.suffix.lower().lstrip(".")
+    if kind not in FORMATS:
+        raise SeisframeError(f"{path}: seisframe plot writes PNG, SVG or PDF files (name it *.png, *.svg or *.pdf)")
+    return write_atomically(path, lambda tmp: fig.savefig(tmp, format=kind, dpi=DPI), "plot")
