@@ -78,7 +78,7 @@ def plot_ok(tmp_path, result, kind, *options, size=(960, 640)):
 
 @pytest.mark.parametrize("kind, options", [
     ("history", ()),
-    ("history", ("--quantity", "reaction", "--support", "A", "--axis", "y", "--variant", "1", "--scale", "1",
+    ("history", ("--quantity", "reaction", "--support", "A", "--axis", "y", "--variant", "1", "--scale", "2.0",
                  "--record", "corralitos")),
     ("history", ("--all-records", "--node", "C", "--quantity", "acceleration")),
     ("ida", ("--node", "C")),
@@ -103,7 +103,7 @@ def test_default_output_is_beside_the_result(results):
 
 def test_history_draws_the_stored_run_and_its_input(results):
     with xr.open_dataset(results["all"]) as ds:
-        options = PlotOptions(node="C", choice=Choice(variant=1, scale=1, record="corralitos"))
+        options = PlotOptions(node="C", choice=Choice(variant=1, scale=2.0, record="corralitos"))
         h = history_data(ds, options)
         run = dict(variant=1, damping=0, scale=1, record=1)
         np.testing.assert_array_equal(h.values[0], ds.displacement.isel(run).sel(node="C", axis="x").values)
@@ -204,6 +204,8 @@ def test_matplotlib_is_imported_only_to_draw():
     ("modal", ("history",), "has no response histories"),
     ("modal", ("spectrum",), "spectrum: needs the records' spectrum"),
     ("modal", ("modes", "--damping", "1"), "--damping: no damping axis to choose for the mode shapes"),
+    ("all", ("history", "--damping", "0.05"), "--damping: 0.05 is not in the result (damping: 0.02)"),
+    ("all", ("history", "--scale", "3"), "--scale: 3 is not in the result (scale: 1, 2)"),
 ])
 def test_a_mistake_is_one_line(tmp_path, results, which, args, expected):
     files = {"absent": tmp_path / "absent.nc", "campaign": tmp_path / "c.toml", "foreign": tmp_path / "f.nc"}

@@ -24,15 +24,18 @@ class Choice:
 
     Attributes
     ----------
-    variant, damping, scale : int or None
-        Indices (0-based).
+    variant : int or None
+        The variant's index (its coordinate).
+    damping, scale : float or None
+        Values of those coordinates, as ``ds.sel`` takes them: a damping ratio (or the pair's index for
+        explicit Rayleigh pairs), a scale's target.
     record : str or None
         A record's name, or its index as a decimal string.
     """
 
     variant: int | None = None
-    damping: int | None = None
-    scale: int | None = None
+    damping: float | None = None
+    scale: float | None = None
     record: str | None = None
 
 
@@ -70,12 +73,20 @@ def _record_index(ds, record):
 
 
 def _axis_index(ds, axis, value):
-    """The index along a run axis (0 when not given), checked."""
+    """The index along a run axis (0 when not given), checked: by name along record, by value along
+    damping and scale, by index along variant."""
     if axis == "record":
         return 0 if value is None else _record_index(ds, str(value))
     n = ds.sizes[axis]
     if value is None:
         return 0
+    if axis in ("damping", "scale"):
+        values = ds[axis].values.astype(float)
+        found = np.flatnonzero(np.isclose(values, float(value), rtol=1e-9, atol=0.0))
+        if not found.size:
+            raise SeisframeError(f"--{axis}: {value:g} is not in the result ({axis}: "
+                                 f"{', '.join(f'{v:g}' for v in values)})")
+        return int(found[0])
     if not 0 <= value < n:
         raise SeisframeError(f"{axis} {value} is not in the result ({axis} 0 to {n - 1})")
     return int(value)
