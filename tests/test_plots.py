@@ -110,8 +110,10 @@ def test_history_draws_the_stored_run_and_its_input(results):
         ratio = ds.scale_factor.values[1, 1, 1] / ds.scale_factor.values[0, 1, 1]
         np.testing.assert_allclose(h.ground[0], ds.ground_acceleration.values[1, 1] * ratio, rtol=1e-14)
         every = history_data(ds, PlotOptions(node="C", all_records=True))
-        np.testing.assert_allclose(every.median, ds.displacement.isel(variant=0, damping=0, scale=0)
-                                   .sel(node="C", axis="x").median("record").values, rtol=1e-14)
+        lines = ds.displacement.isel(variant=0, damping=0, scale=0).sel(node="C", axis="x")
+        np.testing.assert_allclose(every.median, np.abs(lines).median("record").values, rtol=1e-14)
+        np.testing.assert_allclose(every.band, np.abs(lines).quantile([0.16, 0.84], "record").values, rtol=1e-12)
+        assert (every.median > 0).mean() > 0.9  # an envelope, not the near-zero median of signed lines
         assert "sections.steel.I = 0.0001" in h.run and "record corralitos" in h.run
 
 

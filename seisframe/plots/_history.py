@@ -29,7 +29,10 @@ class History:
     names : list of str
         The records of the lines (empty for one run).
     median : ndarray or None
-        (time,): the median over the records (of those with a value at that time), or None for one run.
+        (time,): the envelope of many records, the median over the records of |value| (of those with a
+        value at that time), or None for one run; the median of signed histories is near zero.
+    band : ndarray or None
+        (2, time): the 16 % and 84 % fractiles of |value| over the records, or None for one run.
     ground : ndarray or None
         (line, time): the scaled ground acceleration of each line, m/s^2; None without records.
     quantity, long_name, units, axis, where, run : str
@@ -41,6 +44,7 @@ class History:
     values: np.ndarray
     names: list
     median: np.ndarray | None
+    band: np.ndarray | None
     ground: np.ndarray | None
     quantity: str
     long_name: str
@@ -73,11 +77,11 @@ def _ground(ds, index, all_records):
     return ground * ratio[:, None]
 
 
-def _median(values):
-    """The median over the lines (axis 0), of those that are not NaN."""
+def _envelope(values):
+    """16 %, 50 % and 84 % fractiles over the lines (axis 0) of |values|, of those that are not NaN."""
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all records NaN at a time: a NaN median there
-        return np.nanmedian(values, axis=0)
+        warnings.simplefilter("ignore", RuntimeWarning)  # all records NaN at a time: NaN there
+        return np.nanpercentile(np.abs(values), [16, 50, 84], axis=0)
 
 
 def history_data(ds, options):
@@ -101,9 +105,11 @@ def history_data(ds, options):
     dim, name, chosen = choose_location(sub, options.node, options.support, peaks=np.abs(sub).max("time"))
     values = np.atleast_2d(sub.sel({dim: name}).transpose(..., "time").values)
     names = [str(r) for r in ds["record"].values] if options.all_records else []
+    envelope = _envelope(values) if options.all_records else None
     return History(
         time=ds["time"].values, values=values, names=names,
-        median=_median(values) if options.all_records else None,
+        median=envelope[1] if envelope is not None else None,
+        band=envelope[[0, 2]] if envelope is not None else None,
         ground=_ground(ds, run.index, options.all_records),
         quantity=options.quantity, long_name=variable.attrs.get("long_name", options.quantity),
         units=variable.attrs.get("units", ""), axis=axis,
@@ -120,7 +126,8 @@ def _peak_label(time, values, units):
 
 
 def _draw_response(ax, h):
-    """The response: one line and its peak, or thin lines per record and their median bold."""
+    """The response: one line and its peak, or |value| of every record thin and their envelope (median
+    bold, 16-84 % shaded)."""
     if h.median is None:
         ax.plot(h.time, h.values[0], color="tab:blue", linewidth=1.0, label=h.quantity)
         i, label = _peak_label(h.time, h.values[0], h.units)
@@ -129,9 +136,12 @@ def _draw_response(ax, h):
     else:
         named = len(h.names) <= LEGEND_LIMIT
         for line, record in zip(h.values, h.names):
-            ax.plot(h.time, line, label=record if named else None, **THIN)
-        ax.plot(h.time, h.median, label=f"median of {len(h.names)} records", **BOLD)
-    ax.set_ylabel(f"{h.long_name}, {h.axis} ({h.units})")
+            ax.plot(h.time, np.abs(line), label=record if named else None, **THIN)
+        ax.fill_between(h.time, h.band[0], h.band[1], color="tab:blue", alpha=0.2, linewidth=0,
+                        label="16-84 %")
+        ax.plot(h.time, h.median, label=f"median of |value|, {len(h.names)} records", **BOLD)
+    magnitude = "|" if h.median is not None else ""
+    ax.set_ylabel(f"{magnitude}{h.long_name}, {h.axis}{magnitude} ({h.units})")
     ax.grid(True, linewidth=0.3, alpha=0.5)
     ax.legend(fontsize=7, loc="upper left")
 
