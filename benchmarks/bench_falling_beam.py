@@ -11,7 +11,6 @@ tolerance 1e-8) runs the same variants one after another in this process. Prints
 and the largest tip difference between the codes.
 """
 import argparse
-import os
 import subprocess
 import sys
 import tempfile

@@ -420,7 +420,8 @@ def implicit_batch(system, factor, outputs, ground, dt, alpha, u0, v0, displacem
     reaction : ndarray (runs, n_records, n_reaction_rows)
         Filled with support forces, N.
     status : ndarray (runs,) of int64
-        Receives each run's code: 0 ok, 1 diverged, 2 failed (singular mass matrix), as `implicit_run`.
+        Receives each run's code as `implicit_run`: 0 ok, 1 diverged (runaway displacement), 2 failed
+        (singular mass matrix), 3 diverged (non-finite state).
     """
     n = u0.shape[0]
     pad = factor.shape[0] - 1
@@ -492,8 +493,8 @@ def central_difference_batch(system, factor, outputs, ground, dt, u0, v0, displa
                              reaction, status):
     """Runs of one `linear` frame by central difference, stepped together.
 
-    ``factor`` is `explicit_factor` at this dt; the other arguments as `implicit_batch`; status 0 ok,
-    1 diverged, 2 failed, as `central_difference_run`.
+    ``factor`` is `explicit_factor` at this dt; the other arguments and the status codes as
+    `implicit_batch`.
     """
     n = u0.shape[0]
     pad = factor.shape[0] - 1

@@ -8,7 +8,7 @@ refuses a larger step unless the user forces it (`critical_step`).
 import numpy as np
 
 from ._forces import internal_force
-from ._implicit import DIVERGED, FAILED, OK, initial_acceleration
+from ._implicit import FAILED, OK, initial_acceleration
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec_add
 from ._record import divergence_code, effective_load, is_diverged, mark_lost, record_state
 from .._jit import jit
