@@ -8,8 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
-    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS",
-    "peak_name", "Measure", "MEASURES", "VARIABLES", "attributes",
+    "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "OUTPUTS", "HISTORIES",
+    "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS", "peak_name", "peak_names", "history_dims", "Measure", "MEASURES", "VARIABLES", "attributes",
 ]
 
 RUN_DIMS = ("variant", "damping", "scale", "record")
@@ -35,26 +35,50 @@ class Quantity:
         SI units.
     long_name : str
         What it is.
-    where : str
-        The dimension it is given along: ``node`` or ``support``.
+    dims : tuple of str
+        The dimensions after ``time`` (the node or support, the axis, ...).
+    dynamic : bool
+        Whether ``peak_dynamic_<name>``, the peak of its change from the initial state, is stored too.
+    peak : bool
+        Whether ``peak_<name>`` is stored.
     """
 
     name: str
     units: str
     long_name: str
-    where: str = "node"
+    dims: tuple = ("node", "axis")
+    dynamic: bool = False
+    peak: bool = True
+
+    @property
+    def where(self) -> str:
+        """The dimension it is given along (``node``, ``support``...; empty for a scalar)."""
+        return self.dims[0] if self.dims else ""
 
 
 QUANTITIES = {q.name: q for q in (
-    Quantity("displacement", "m", "displacement relative to the ground"),
+    Quantity("displacement", "m", "displacement relative to the ground", dynamic=True),
     Quantity("velocity", "m/s", "velocity relative to the ground"),
     Quantity("acceleration", "m/s^2", "absolute acceleration"),
-    Quantity("reaction", "N", "support reaction force", "support"),
+    Quantity("reaction", "N", "support reaction force", ("support", "axis"), dynamic=True),
+    Quantity("base_shear", "N", "base shear: sum of the horizontal support reactions", (), dynamic=True),
 )}
 """Every quantity a campaign may ask for in ``[output] quantities``."""
 
-HISTORY_QUANTITIES = tuple(QUANTITIES)
+OUTPUTS = {q.name: q for q in (
+    Quantity("drift", "1", "interstorey drift ratio: horizontal displacement of the upper node less the "
+             "lower's, over their reference height difference", ("drift",), dynamic=True),
+    Quantity("mesh_displacement", "m", "displacement of every mesh node relative to the ground",
+             ("mesh_node", "axis"), peak=False),
+    Quantity("end_slope", "1", "slope dr/dx of the element at each end, global axes (unit tangent in the "
+             "reference configuration)", ("element", "element_end", "axis"), peak=False),
+)}
+"""Histories that other ``[output]`` keys ask for: ``drifts`` and ``shapes``."""
 
+HISTORIES = {**QUANTITIES, **OUTPUTS}
+"""Every history a result may hold."""
+
+HISTORY_QUANTITIES = tuple(QUANTITIES)
 
 SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
     "factor": ("1", "scale factor"),
@@ -68,9 +92,16 @@ DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reaso
 """What each run says of how it went, beside its status (`stop_reason` is text, the others numbers)."""
 
 
-def peak_name(quantity: str) -> str:
-    """The result variable of a quantity's peak: ``peak_displacement``."""
-    return f"peak_{quantity}"
+def peak_name(quantity: str, dynamic: bool = False) -> str:
+    """The result variable of a quantity's peak: ``peak_displacement``; of the peak of its change from
+    the initial state: ``peak_dynamic_displacement``."""
+    return f"peak_dynamic_{quantity}" if dynamic else f"peak_{quantity}"
+
+
+def peak_names(quantity: str) -> tuple:
+    """The peak variables stored of a history: ``peak_<name>``, and ``peak_dynamic_<name>`` where declared."""
+    q = HISTORIES[quantity]
+    return (peak_name(quantity),) * q.peak + (peak_name(quantity, True),) * q.dynamic
 
 
 @dataclass(frozen=True)
@@ -117,11 +148,14 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
 
 def attributes(name: str) -> dict:
     """``{"units": ..., "long_name": ...}`` of a result variable named here."""
-    if name in QUANTITIES:
-        q = QUANTITIES[name]
+    if name in HISTORIES:
+        q = HISTORIES[name]
         return {"units": q.units, "long_name": q.long_name}
-    if name.startswith("peak_") and name[5:] in QUANTITIES:
-        q = QUANTITIES[name[5:]]
+    if name.startswith("peak_dynamic_") and name[13:] in HISTORIES:
+        q = HISTORIES[name[13:]]
+        return {"units": q.units, "long_name": f"peak absolute change from the initial state of the {q.long_name}"}
+    if name.startswith("peak_") and name[5:] in HISTORIES:
+        q = HISTORIES[name[5:]]
         return {"units": q.units, "long_name": f"peak absolute {q.long_name}"}
     if name in MEASURES:
         m = MEASURES[name]
@@ -131,3 +165,12 @@ def attributes(name: str) -> dict:
         return {"units": m.units, "long_name": f"{m.long_name}, as applied on the analysis grid"}
     units, long_name = VARIABLES[name]
     return {"units": units, "long_name": long_name}
+
+
+def history_dims(name: str) -> tuple:
+    """The dimensions of a history or peak variable after the run grid's: ``("time", "node", "axis")``
+    for ``displacement``, ``("node", "axis")`` for ``peak_displacement``."""
+    if name in HISTORIES:
+        return ("time", *HISTORIES[name].dims)
+    base = name.removeprefix("peak_dynamic_") if name.startswith("peak_dynamic_") else name.removeprefix("peak_")
+    return HISTORIES[base].dims

@@ -9,8 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..solvers import make_outputs, run_many
+from ..solvers import run_many
 from ..vocabulary import OK
+from ._outputs import histories, peaks, recorder
 
 __all__ = ["BatchTask", "BatchResult", "run_batch"]
 
@@ -32,11 +33,9 @@ class BatchTask:
     model : seisframe.model.Model
     initial : ndarray (n,)
         Initial displacement, m.
-    nodes : list of str
-        The kept nodes.
     analysis : AnalysisSpec
-    every : int
-    quantities : tuple of str
+    recording : seisframe.store.Recording
+        What the runs record and the result keeps.
     histories : bool
         Return the histories (else peaks only).
     ground : ndarray (runs, n_steps + 1)
@@ -54,10 +53,8 @@ class BatchTask:
     direction: str
     model: object
     initial: np.ndarray
-    nodes: list
     analysis: object
-    every: int
-    quantities: tuple
+    recording: object
     histories: bool
     ground: np.ndarray
     dt: float
@@ -76,9 +73,10 @@ class BatchResult:
     keys : tuple of str
         The task's run keys.
     status : ndarray (runs,) of str
-    peaks : dict of str to ndarray (runs, width, 2)
-        NaN where the run is not ok.
-    histories : dict of str to ndarray (runs, time, width, 2)
+    peaks : dict of str to ndarray (runs, ...)
+        By peak variable (``peak_displacement``, ``peak_dynamic_displacement``...); NaN where the run
+        is not ok.
+    histories : dict of str to ndarray (runs, time, ...)
         Empty when the task asks for peaks only.
     diagnostics : dict of str to ndarray (runs,)
         ``newton_iterations``, ``newton_residual``, ``stop_reason`` (see `run_many`) and ``stopped_at``:
@@ -93,12 +91,6 @@ class BatchResult:
     diagnostics: dict
 
 
-def _by_support(model, rows):
-    """(runs, time, reaction rows) → (runs, time, support, 2), zero where a support leaves an axis free."""
-    index = model.reaction_index
-    return np.where(index >= 0, rows[..., np.maximum(index, 0)], 0.0)
-
-
 def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
     """Run every run of a batch.
 
@@ -109,28 +101,20 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
         Threads inside the batch (1 when the schedule already spreads batches over the cores).
     """
     a = task.analysis
-    outputs = make_outputs(task.model, task.nodes, task.every, task.direction)
+    outputs, raw = recorder(task.recording, task.model, task.direction)
     result = run_many(task.model, a.formulation, a.integrator, outputs, task.ground, task.dt, task.initial,
                       alpha=task.alpha, beta=task.beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
-                      max_iterations=a.max_iterations, modes=a.modes, quantities=task.quantities, workers=workers,
+                      max_iterations=a.max_iterations, modes=a.modes, quantities=raw, workers=workers,
                       direction=task.direction)
     status = np.asarray(result["status"]).astype(str)
     n_runs = len(status)
-    histories = {}
-    for q in task.quantities:
-        data = result[q]
-        histories[q] = (_by_support(task.model, data) if q == "reaction"
-                        else data.reshape(n_runs, data.shape[1], len(task.nodes), 2))
+    kept = histories(task.recording, task.model, result)
     bad = status != OK
-    peaks = {}
-    for q, h in histories.items():
-        peak = np.fmax.reduce(np.abs(h), axis=1) if h.shape[1] else np.full((n_runs, *h.shape[2:]), np.nan)
-        peak[bad] = np.nan
-        peaks[q] = peak
-    first = next(iter(histories.values()))
-    lost = np.isnan(first).reshape(n_runs, first.shape[1], -1).any(axis=2)
-    stopped = np.where(bad & lost.any(axis=1), lost.argmax(axis=1) * task.dt * task.every, np.nan)
+    every = task.recording.every
+    first = np.isnan(result[raw[0]]) if raw else np.zeros((n_runs, 0, 0), dtype=bool)
+    lost = first.reshape(n_runs, first.shape[1], -1).any(axis=2)
+    stopped = np.where(bad & lost.any(axis=1), lost.argmax(axis=1) * task.dt * every, np.nan)
     diagnostics = {"newton_iterations": result["newton_iterations"], "newton_residual": result["newton_residual"],
                    "stopped_at": stopped, "stop_reason": np.asarray(result["stop_reason"]).astype(str)}
-    return BatchResult(name=task.name, keys=task.keys, status=status, peaks=peaks,
-                       histories=histories if task.histories else {}, diagnostics=diagnostics)
+    return BatchResult(name=task.name, keys=task.keys, status=status, peaks=peaks(task.recording, kept, bad),
+                       histories=kept if task.histories else {}, diagnostics=diagnostics)

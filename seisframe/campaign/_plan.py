@@ -23,6 +23,7 @@ from .._jit import FASTMATH
 from ..store import DynamicResult, FrameInfo, RecordInfo
 from ..vocabulary import DIAGNOSTICS, FAILED
 from ._batch import BatchTask
+from ._outputs import recording
 from ._inputs import (DEFAULT_SPECTRUM_PERIODS, applied_measures, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
 from ._variants import (at_nodes, check_explicit, damping_ratios, damping_table, frequencies, mesh_layout, output_nodes,
@@ -57,6 +58,18 @@ def same_nodes(campaign_file, variants):
         raise SeisframeError("output.nodes: \"all\" keeps every mesh node, and the variants mesh differently; "
                              "name the nodes to keep")
     return nodes[0]
+
+
+def same_mesh(campaign_file, variants):
+    """With ``[output] shapes``, every variant must have variant 0's mesh (the shapes share its axes)."""
+    from .._errors import SeisframeError
+
+    if not campaign_file.campaign.output.shapes:
+        return
+    size = [(len(v.model.node_names), v.model.n_elements) for v in variants]
+    if any(s != size[0] for s in size):
+        raise SeisframeError("output.shapes: the variants mesh differently (mesh nodes, elements: "
+                             f"{sorted(set(size))}); vary no member's elements, or set shapes = false")
 
 
 def frame_info(campaign_file, variants, nodes) -> FrameInfo:
@@ -128,9 +141,10 @@ class DynamicPlan:
         """The run grid's shape."""
         return self.keys.shape
 
-    @property
-    def quantities(self):
-        return tuple(self.campaign.output.quantities)
+    @cached_property
+    def recording(self):
+        """What the runs record and the result keeps."""
+        return recording(self.campaign, self.variants[0].model, self.nodes)
 
     @property
     def histories(self) -> bool:
@@ -148,14 +162,11 @@ class DynamicPlan:
             out.setdefault(str(key), []).append(np.unravel_index(flat, self.shape))
         return out
 
-    def width(self, quantity):
-        return len(self.variants[0].model.support_names) if quantity == "reaction" else len(self.nodes)
-
     def batch_size(self, workers: int, runs: int) -> int:
         """Runs a batch: enough batches for every core (four each), at most `MAX_BATCH`, and at most
         `BATCH_BYTES` of histories."""
         n_time = self.n_steps // self.every + 1
-        per_run = 8 * n_time * 2 * sum(self.width(q) for q in self.quantities) or 1
+        per_run = 8 * n_time * sum(math.prod(self.recording.shape(h)) for h in self.recording.histories) or 1
         by_memory = max(1, BATCH_BYTES // per_run)
         return int(max(1, min(MAX_BATCH, by_memory, math.ceil(runs / (4 * max(workers, 1))))))
 
@@ -182,8 +193,8 @@ class DynamicPlan:
                 ground = np.stack([self.factors[iv, s, r] * self.unit[r] for _, s, r in chunk])
                 yield BatchTask(
                     name=f"v{iv}-d{idamp}-{chunk[0][0][:16]}", keys=tuple(k for k, _, _ in chunk), variant=iv,
-                    damping=idamp, direction=direction, model=variant.model, initial=variant.initial, nodes=self.nodes,
-                    analysis=cv.analysis, every=self.every, quantities=self.quantities, histories=self.histories,
+                    damping=idamp, direction=direction, model=variant.model, initial=variant.initial,
+                    analysis=cv.analysis, recording=self.recording, histories=self.histories,
                     ground=ground, dt=self.dt, alpha=float(alpha), beta=float(beta))
 
     def result(self, status, peaks, diagnostics=None) -> DynamicResult:
@@ -192,7 +203,7 @@ class DynamicPlan:
         info = frame_info(self.campaign_file, self.variants, self.nodes)
         out = DynamicResult(
             frame=info, records=[RecordInfo.of(r, d) for r, d in zip(self.records, self.directions)], dt=self.dt, every=self.every,
-            n_steps=self.n_steps, quantities=self.quantities, histories=self.histories,
+            n_steps=self.n_steps, recording=self.recording, histories=self.histories,
             supports=list(self.variants[0].model.support_names), damping_values=list(self.damping_values),
             damping_kind="zeta" if (c.damping and c.damping.zeta) else "explicit", scale_kind=c.scale.kind,
             scale_values=list(c.scale.values), scale_factor=self.factors,
@@ -212,7 +223,7 @@ class DynamicPlan:
     def empty_outcome(self):
         """Status ("failed" until a run says otherwise), NaN peaks and diagnostics of the whole grid."""
         status = np.full(self.shape, FAILED, dtype=object)
-        peaks = {q: np.full((*self.shape, self.width(q), 2), np.nan) for q in self.quantities}
+        peaks = {name: np.full((*self.shape, *self.recording.shape(name)), np.nan) for name in self.recording.peaks}
         diagnostics = {k: np.full(self.shape, "", dtype=object) if k == "stop_reason" else np.full(self.shape, np.nan)
                        for k in DIAGNOSTICS}
         return status, peaks, diagnostics
@@ -238,7 +249,7 @@ def _run_keys(campaign_file, plan_parts) -> np.ndarray:
     c = campaign_file.campaign
     dt, n_steps, factors, rayleigh, nodes = plan_parts
     output = json.dumps({"nodes": nodes, "quantities": list(c.output.quantities), "every": c.output.every,
-                         "histories": c.output.histories})
+                         "histories": c.output.histories, "drifts": c.output.drifts, "shapes": c.output.shapes})
     base = _digest(__version__, FASTMATH, repr(dt), n_steps, output)
     variants = [_variant_digest(cv) for cv in campaign_file.variants]
     records = _record_digests(campaign_file) or ["no ground motion"]
@@ -269,6 +280,7 @@ def plan_dynamic(campaign_file, force=False) -> DynamicPlan:
     unit = unit_ground(records, dt, n_steps, c.processing.resample) if records else np.zeros((1, n_steps + 1))
     variants = [prepare_variant(cv) for cv in campaign_file.variants]
     nodes = same_nodes(campaign_file, variants)
+    same_mesh(campaign_file, variants)
     tables = [damping_table(cv, v) for cv, v in zip(campaign_file.variants, variants)]
     n_scale = len(c.scale.values) if records else 1
     factors = np.ones((len(variants), n_scale, max(len(records), 1)))

@@ -202,7 +202,8 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
                 _compile(plan, progress)  # Ctrl-C as usual: no file is written meanwhile
             with interrupts_at_safe_points() as check:
                 for run, status, peaks, histories, diagnostics in read_finished(
-                        list(found.values()), plan.quantities, plan.histories):
+                        list(found.values()), plan.recording.peaks,
+                        plan.recording.histories if plan.histories else ()):
                     check()
                     place(run.key, status, peaks, histories, diagnostics)
                 if todo:

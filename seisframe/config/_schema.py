@@ -196,7 +196,7 @@ class AnalysisSpec(_Table):
         return self
 
 
-Quantity = Literal["displacement", "velocity", "acceleration", "reaction"]
+Quantity = Literal["displacement", "velocity", "acceleration", "reaction", "base_shear"]
 
 
 class OutputSpec(_Table):
@@ -208,6 +208,8 @@ class OutputSpec(_Table):
     quantities: list[Quantity] = ["displacement", "acceleration"]
     every: int = Field(default=1, ge=1)
     histories: bool = True  # False: peaks, status and everything without a time axis only
+    drifts: list[tuple[str, str]] = []  # (upper, lower) node pairs: interstorey drift ratio dx / dy
+    shapes: bool = False  # store every mesh node's displacement and each element end's slope
     spectrum_periods: list[float] | None = None  # s; default: 100 periods from 0.01 to 10 s
 
     @field_validator("spectrum_periods")
@@ -309,6 +311,14 @@ class Campaign(_Table):
             for node in self.output.nodes:
                 if node not in frame.nodes:
                     raise ValueError(f"output.nodes: unknown node {node!r}")
+        for i, (upper, lower) in enumerate(self.output.drifts):
+            for node in (upper, lower):
+                if node not in frame.nodes:
+                    raise ValueError(f"output.drifts[{i}]: unknown node {node!r}")
+            height = frame.nodes[upper][1] - frame.nodes[lower][1]
+            if not height > 0:
+                raise ValueError(f"output.drifts[{i}]: the upper node {upper!r} must be above the lower "
+                                 f"{lower!r} (their heights differ by {height:g} m)")
         names = [r.name for r in self.records]
         for name in names:
             if names.count(name) > 1:

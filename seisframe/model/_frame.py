@@ -68,6 +68,12 @@ class Model:
         l (m) and EA (N).
     element_nodes : ndarray (n_el, 2) of int
         Mesh nodes A and B of each element.
+    element_slope_index : ndarray (n_el, 4) of int
+        Free index of the slope coordinates d_A (2) and d_B (2) of each element, −1 where fixed (a
+        fixed coordinate keeps its reference value: d = (1, 0)).
+    element_angle : ndarray (n_el,)
+        Angle of the element's member in the reference configuration, rad: the slope at an end is
+        ``R(angle) d`` in global axes.
     node_index : ndarray (n_nodes, 2) of int
         Free index of each node's x and y position, −1 where fixed.
     support_names : list of str
@@ -98,6 +104,8 @@ class Model:
     element_length: np.ndarray
     element_axial_rigidity: np.ndarray
     element_nodes: np.ndarray
+    element_slope_index: np.ndarray
+    element_angle: np.ndarray
     node_index: np.ndarray
     support_names: list
     reaction_index: np.ndarray
@@ -378,6 +386,9 @@ def build_model(frame, sections) -> Model:
         element_length=np.hypot(*(xy[ends[:, 1]] - xy[ends[:, 0]]).T),
         element_axial_rigidity=np.array([s.E * s.A for *_, s in mesh.elements]),
         element_nodes=ends,
+        element_slope_index=to_free[np.array([[*mesh.group_dof[ga], *mesh.group_dof[gb]]
+                                              for _, _, ga, gb, *_ in mesh.elements], dtype=np.int64)],
+        element_angle=np.array([angle for *_, angle, _ in mesh.elements], dtype=float),
         node_index=to_free[np.array([mesh.position_dof[i] for i in range(len(mesh.names))], dtype=np.int64)],
         support_names=support_names,
         reaction_index=reaction_index,

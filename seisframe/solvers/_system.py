@@ -109,10 +109,14 @@ def make_system(model, formulation, alpha=0.0, beta=0.0, direction="x", state=No
     )
 
 
-def make_outputs(model, nodes, every=1, direction="x") -> Outputs:
+def make_outputs(model, nodes, every=1, direction="x", slopes=False) -> Outputs:
     """The output coordinates of the named mesh nodes, x then y for each; the absolute acceleration
-    adds a_g to the component along the ground motion's `direction`."""
+    adds a_g to the component along the ground motion's `direction`. With `slopes`, then the slope
+    coordinates d_A, d_B of every element (`Model.element_slope_index`), which the ground does not move."""
     rows = [model.node_names.index(n) for n in nodes]
     index = model.node_index[rows].reshape(-1).astype(np.int64)
     ground = np.tile([0.0, 1.0] if direction == "y" else [1.0, 0.0], len(rows))
+    if slopes:
+        index = np.concatenate([index, model.element_slope_index.reshape(-1)])
+        ground = np.concatenate([ground, np.zeros(model.element_slope_index.size)])
     return Outputs(index=np.ascontiguousarray(index), ground=ground, every=int(every))

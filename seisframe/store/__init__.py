@@ -7,7 +7,7 @@ xarray is imported only when a dataset is built, written or read (the functions 
 from importlib import import_module
 
 from ._checkpoint import Finished, RunStore, checkpoint_folder, read_finished
-from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, RecordInfo, StaticResult
+from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, RecordInfo, Recording, StaticResult
 
 _LAZY = {
     "build_dataset": "._dataset", "dynamic_dataset": "._dataset", "write_dataset": "._dataset",
@@ -17,7 +17,7 @@ _LAZY = {
 
 __all__ = [
     *_LAZY, "RunStore", "Finished", "checkpoint_folder", "read_finished",
-    "DynamicResult", "FrameInfo", "MeshLayout", "ModalResult", "RecordInfo", "StaticResult",
+    "DynamicResult", "FrameInfo", "MeshLayout", "ModalResult", "RecordInfo", "Recording", "StaticResult",
 ]
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import SeisframeError
-from ..vocabulary import DIAGNOSTICS, peak_name
+from ..vocabulary import DIAGNOSTICS
 
 __all__ = ["checkpoint_folder", "RunStore", "Finished"]
 
@@ -109,12 +109,13 @@ class RunStore:
         name : str
             The piece's file stem (unique per batch).
         keys, status : ndarray (runs,) of str
-        peaks : dict of str to ndarray (runs, width, 2)
-        histories : dict of str to ndarray (runs, time, width, 2), optional
+        peaks : dict of str to ndarray (runs, ...)
+            By peak variable (``peak_displacement``...).
+        histories : dict of str to ndarray (runs, time, ...), optional
         diagnostics : dict of str to ndarray (runs,), optional
         """
         arrays = {"keys": np.asarray(keys, dtype=str), "status": np.asarray(status, dtype=str)}
-        arrays.update({peak_name(q): v for q, v in peaks.items()})
+        arrays.update(peaks)
         arrays.update({f"history_{q}": v for q, v in (histories or {}).items()})
         arrays.update({f"diagnostic_{k}": v for k, v in (diagnostics or {}).items()})
         path = self.folder / f"{name}.npz"
@@ -172,20 +173,22 @@ def _result_keys(path):
     return [(key, np.unravel_index(flat, keys.shape)) for flat, key in enumerate(keys.reshape(-1))]
 
 
-def read_finished(finished: list, quantities, histories: bool):
+def read_finished(finished: list, peaks, histories):
     """Status, peaks and (optionally) histories of finished runs, grouped by the file they are in.
 
     Parameters
     ----------
     finished : list of Finished
-    quantities : sequence of str
-    histories : bool
+    peaks : sequence of str
+        The peak variables.
+    histories : sequence of str
+        The history variables (empty: none).
 
     Yields
     ------
     (Finished, str, dict, dict, dict)
-        The run, its status, its peaks (quantity: (width, 2)), its histories (quantity: (time,
-        width, 2), empty unless `histories`) and its diagnostics (`DIAGNOSTICS`: NaN where a file
+        The run, its status, its peaks (name: (...)), its histories (name: (time, ...), empty
+        unless `histories`) and its diagnostics (`DIAGNOSTICS`: NaN where a file
         made before them has none).
     """
     by_source = {}
@@ -193,9 +196,9 @@ def read_finished(finished: list, quantities, histories: bool):
         by_source.setdefault(f.source, []).append(f)
     for source, runs in by_source.items():
         if runs[0].in_result:
-            yield from _read_result_runs(source, runs, quantities, histories)
+            yield from _read_result_runs(source, runs, peaks, histories)
         else:
-            yield from _read_piece_runs(source, runs, quantities, histories)
+            yield from _read_piece_runs(source, runs, peaks, histories)
 
 
 def _missing(name, shape):
@@ -203,11 +206,11 @@ def _missing(name, shape):
     return np.full(shape, "", dtype=object) if name == "stop_reason" else np.full(shape, np.nan)
 
 
-def _read_piece_runs(path, runs, quantities, histories):
+def _read_piece_runs(path, runs, names, histories):
     with np.load(path, allow_pickle=False) as data:
         status = data["status"].astype(str)
-        peaks = {q: data[peak_name(q)] for q in quantities}
-        history = {q: data[f"history_{q}"] for q in quantities} if histories else {}
+        peaks = {name: data[name] for name in names}
+        history = {q: data[f"history_{q}"] for q in histories}
         diagnostics = {k: data[f"diagnostic_{k}"] if f"diagnostic_{k}" in data.files else _missing(k, len(status))
                        for k in DIAGNOSTICS}
     for f in runs:
@@ -215,17 +218,17 @@ def _read_piece_runs(path, runs, quantities, histories):
                {k: v[f.at] for k, v in diagnostics.items()})
 
 
-def _read_result_runs(path, runs, quantities, histories):
+def _read_result_runs(path, runs, names, histories):
     import netCDF4
 
     with netCDF4.Dataset(path) as nc:
         nc.set_auto_mask(False)
         shape = nc.variables["run_key"].shape
         status = np.asarray(nc.variables["status"][...]).astype(str).reshape(shape)
-        peaks = {q: np.asarray(nc.variables[peak_name(q)][...]) for q in quantities}
+        peaks = {name: np.asarray(nc.variables[name][...]) for name in names}
         diagnostics = {k: np.asarray(nc.variables[k][...]) if k in nc.variables else _missing(k, shape)
                        for k in DIAGNOSTICS}
         for f in runs:
             at = tuple(int(i) for i in f.at)
-            history = {q: np.asarray(nc.variables[q][at]) for q in quantities} if histories else {}
+            history = {q: np.asarray(nc.variables[q][at]) for q in histories}
             yield f, status[at], {q: v[at] for q, v in peaks.items()}, history, {k: v[at] for k, v in diagnostics.items()}

@@ -17,7 +17,7 @@ import xarray as xr
 from .. import __version__
 from .._atomic import commit_file, write_atomically
 from .._errors import SeisframeError
-from ..vocabulary import MEASURES, QUANTITIES, RUN_DIMS, attributes, peak_name
+from ..vocabulary import MEASURES, RUN_DIMS, attributes, history_dims
 from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, StaticResult
 
 __all__ = ["build_dataset", "dynamic_dataset", "write_dataset", "ResultFile", "open_result", "provenance"]
@@ -136,9 +136,10 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
     run = _run_dims(result)
     if result.records:
         ds = ds.assign_coords(_record_coords(result))
-    for q in result.quantities:
-        ds[peak_name(q)] = ((*run, QUANTITIES[q].where, "axis"), _squeeze(result, result.peaks[q]),
-                            attributes(peak_name(q)))
+    if result.recording.drifts:
+        ds = ds.assign_coords(_drift_coords(result.recording))
+    for name in result.recording.peaks:
+        ds[name] = ((*run, *history_dims(name)), _squeeze(result, result.peaks[name]), attributes(name))
     ds["status"] = (run, _squeeze(result, result.status).astype(str), {"long_name": attributes("status")["long_name"]})
     ds["run_key"] = (run, _squeeze(result, result.run_key).astype(str), attributes("run_key"))
     for name, values in result.diagnostics.items():
@@ -170,6 +171,17 @@ def _intensity(ds, result: DynamicResult):
     ds = ds.assign_coords(period=("period", result.periods, {"units": "s", "long_name": "period"}))
     ds["spectrum"] = (("record", "period"), result.spectrum, attributes("spectrum"))
     return ds
+
+
+def _drift_coords(recording):
+    """The drift pairs: ``upper-lower`` names, the nodes, the reference height between them."""
+    return {
+        "drift": ("drift", _names(recording.drift_names), {"long_name": "drift pair, upper-lower"}),
+        "drift_upper": ("drift", _names(u for u, _ in recording.drifts), {"long_name": "upper node of the pair"}),
+        "drift_lower": ("drift", _names(lo for _, lo in recording.drifts), {"long_name": "lower node of the pair"}),
+        "drift_height": ("drift", np.asarray(recording.drift_height, dtype=float),
+                         {"units": "m", "long_name": "reference height of the upper node above the lower"}),
+    }
 
 
 def _record_coords(result: DynamicResult):
@@ -234,20 +246,24 @@ class ResultFile:
                                     len(result.records))))
         for name in run:
             nc.createDimension(name, sizes[name])
-        for name, size in (("time", result.n_time), ("node", len(result.frame.nodes)),
-                           ("support", len(result.frame.layout.supports)), ("axis", 2)):
-            nc.createDimension(name, size)
+        recording = result.recording
+        sizes = {"time": result.n_time, "node": len(recording.nodes), "support": recording.n_supports, "axis": 2,
+                 "drift": len(recording.drifts), "mesh_node": recording.n_mesh_nodes,
+                 "element": recording.n_elements, "element_end": 2}
+        used = {d for h in recording.histories for d in history_dims(h)} | {"time", "node", "support", "axis"}
+        for name in (d for d in sizes if d in used):
+            nc.createDimension(name, sizes[name])
         if result.records:
             ground = _time_variable(nc, "ground_acceleration", ("scale", "record", "time"), (1, 1, result.n_time))
             unit = result.unit_ground[:, :: result.every]
             for i in range(len(result.scale_values)):
                 ground[i] = result.scale_factor[0, i][:, None] * unit
-        for q in result.quantities:
-            self._variables[q] = _time_variable(nc, q, (*run, "time", QUANTITIES[q].where, "axis"),
-                                                (1,) * len(run) + (result.n_time, result.width(q), 2))
+        for name in recording.histories:
+            self._variables[name] = _time_variable(nc, name, (*run, *history_dims(name)),
+                                                   (1,) * len(run) + (result.n_time, *recording.shape(name)))
 
     def write(self, index, histories):
-        """The histories of the run at `index` (variant, damping, scale, record): {quantity: (time, width, 2)}."""
+        """The histories of the run at `index` (variant, damping, scale, record): {name: (time, ...)}."""
         at = tuple(index) if self.result.records else tuple(index[:2])
         for q, data in histories.items():
             self._variables[q][at] = data

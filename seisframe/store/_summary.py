@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from ..vocabulary import LAYOUT_DIMS, OK, QUANTITIES, RUN_DIMS, STATUSES, peak_name
+from ..vocabulary import HISTORIES, LAYOUT_DIMS, OK, RUN_DIMS, STATUSES, attributes, peak_names
 
 __all__ = ["Summary", "summarize"]
 
@@ -57,7 +57,7 @@ class Summary:
         if self.frequencies.size:
             out.append("first frequencies (Hz), variant 0: " + " ".join(f"{f:.4g}" for f in self.frequencies))
         for name, table in self.peaks.items():
-            units = QUANTITIES[name.removeprefix("peak_")].units
+            units = attributes(name)["units"]
             label = "median over the records of " if "record" in self.sizes else ""
             note = f", {self.left_out} runs not ok left out" if self.left_out else ""
             out += ["", f"{label}{name} ({units}{note}):", table.to_string(float_format=lambda x: f"{x:.4g}")]
@@ -75,8 +75,11 @@ def _statuses(ds):
 def _peak_table(peak: xr.DataArray):
     if "record" in peak.dims:
         peak = peak.median("record", skipna=True)
-    columns = [d for d in peak.dims if d in ("node", "support", "axis")]
+    columns = [d for d in peak.dims if d in ("node", "support", "axis", "drift")]
     rows = [d for d in peak.dims if d not in columns]
+    if not columns:
+        peak = peak.expand_dims(at=[peak.name])
+        columns = ["at"]
     table = peak.stack(run=rows, at=columns) if rows else peak.stack(at=columns).expand_dims(run=[0])
     return table.transpose("run", "at").to_pandas()
 
@@ -87,8 +90,7 @@ def summarize(ds: xr.Dataset) -> Summary:
               f"{ds.attrs.get('formulation', '')} / {ds.attrs.get('integrator', '')}")
     statuses = _statuses(ds)
     peaks = {}
-    for q in QUANTITIES:
-        name = peak_name(q)
+    for name in (n for q in HISTORIES for n in peak_names(q)):
         if name in ds:
             peak = ds[name].where(ds.status.astype(str) == OK) if "status" in ds else ds[name]
             peaks[name] = _peak_table(peak)

@@ -9,7 +9,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["MeshLayout", "FrameInfo", "StaticResult", "ModalResult", "RecordInfo", "DynamicResult"]
+from ..vocabulary import HISTORIES, peak_names
+
+__all__ = ["MeshLayout", "Recording", "FrameInfo", "StaticResult", "ModalResult", "RecordInfo", "DynamicResult"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,62 @@ class MeshLayout:
     members: list
     supports: dict
     hinges: list
+
+
+@dataclass(frozen=True)
+class Recording:
+    """What each run of a dynamic campaign records and its result keeps (``[output]``).
+
+    Attributes
+    ----------
+    nodes : tuple of str
+        The kept nodes.
+    quantities : tuple of str
+        ``[output] quantities``.
+    drifts : tuple of (str, str)
+        The (upper, lower) node pairs of the interstorey drifts.
+    drift_height : tuple of float
+        Reference height of each pair, upper less lower, m (variant 0; each variant's drift ratio is
+        over its own).
+    shapes : bool
+        Keep every mesh node's displacement and every element end's slope.
+    every : int
+        Steps between stored samples.
+    n_supports, n_mesh_nodes, n_elements : int
+    """
+
+    nodes: tuple
+    quantities: tuple
+    drifts: tuple
+    drift_height: tuple
+    shapes: bool
+    every: int
+    n_supports: int
+    n_mesh_nodes: int
+    n_elements: int
+
+    @property
+    def histories(self) -> tuple:
+        """The history variables, in order (`seisframe.vocabulary.HISTORIES`)."""
+        return (*self.quantities, *("drift",) * bool(self.drifts),
+                *("mesh_displacement", "end_slope") * self.shapes)
+
+    @property
+    def peaks(self) -> tuple:
+        """The peak variables (``peak_*`` and ``peak_dynamic_*``), in order."""
+        return tuple(n for h in self.histories for n in peak_names(h))
+
+    def shape(self, name) -> tuple:
+        """The sizes of a history's (or a peak's) dimensions after time: (node, 2), (), ..."""
+        base = name.removeprefix("peak_dynamic_").removeprefix("peak_")
+        sizes = {"node": len(self.nodes), "support": self.n_supports, "axis": 2, "drift": len(self.drifts),
+                 "mesh_node": self.n_mesh_nodes, "element": self.n_elements, "element_end": 2}
+        return tuple(sizes[d] for d in HISTORIES[base].dims)
+
+    @property
+    def drift_names(self) -> list:
+        """``upper-lower`` of each drift pair."""
+        return [f"{upper}-{lower}" for upper, lower in self.drifts]
 
 
 @dataclass(frozen=True)
@@ -139,8 +197,8 @@ class DynamicResult:
     every : int
         Steps between stored samples.
     n_steps : int
-    quantities : tuple of str
-        The response quantities recorded.
+    recording : Recording
+        What the runs record and the result keeps.
     histories : bool
         Whether the histories are kept (``[output] histories``).
     supports : list of str
@@ -163,8 +221,9 @@ class DynamicResult:
     run_key : ndarray of str, the run grid's shape
         What each run depends on.
     status : ndarray of str, the run grid's shape
-    peaks : dict of str to ndarray (run grid, node or support, 2)
-        Peak absolute value of each quantity; NaN where the run is not ok.
+    peaks : dict of str to ndarray (run grid, ...)
+        Each peak variable of `recording` (``peak_displacement``: (run grid, node, 2)); NaN where the
+        run is not ok.
     diagnostics : dict of str to ndarray (run grid)
         How each run went (`seisframe.vocabulary.DIAGNOSTICS`).
     unit_ground : ndarray (record, n_steps + 1)
@@ -184,7 +243,7 @@ class DynamicResult:
     dt: float
     every: int
     n_steps: int
-    quantities: tuple
+    recording: Recording
     histories: bool
     supports: list
     damping_values: list
@@ -218,6 +277,7 @@ class DynamicResult:
         """Stored samples of a history."""
         return self.n_steps // self.every + 1
 
-    def width(self, quantity) -> int:
-        """Nodes or supports a quantity is given at."""
-        return len(self.supports) if quantity == "reaction" else len(self.frame.nodes)
+    @property
+    def quantities(self) -> tuple:
+        """``[output] quantities``."""
+        return self.recording.quantities
