@@ -66,7 +66,7 @@ QUANTITIES = {q.name: q for q in (
 """Every quantity a campaign may ask for in ``[output] quantities``."""
 
 OUTPUTS = {q.name: q for q in (
-    Quantity("drift", "1", "interstorey drift ratio: horizontal displacement of the upper node less the "
+    Quantity("drift_ratio", "1", "interstorey drift ratio: horizontal displacement of the upper node less the "
              "lower's, over their reference height difference", ("drift",), dynamic=True),
     Quantity("mesh_displacement", "m", "displacement of every mesh node relative to the ground",
              ("mesh_node", "axis"), peak=False),

@@ -97,7 +97,7 @@ def histories(rec: Recording, model, raw: dict) -> dict:
         upper = at("displacement", [u for u, _ in rec.drifts])[..., 0]
         lower = at("displacement", [lo for _, lo in rec.drifts])[..., 0]
         position = dict(zip(model.node_names, model.node_position[:, 1]))  # this variant's heights
-        out["drift"] = (upper - lower) / np.array([position[u] - position[lo] for u, lo in rec.drifts])
+        out["drift_ratio"] = (upper - lower) / np.array([position[u] - position[lo] for u, lo in rec.drifts])
     if rec.shapes:
         out["mesh_displacement"] = at("displacement", model.node_names)
         out["end_slope"] = _end_slopes(model, raw["displacement"][..., 2 * len(nodes):])

@@ -177,7 +177,9 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
     outcome = _Outcome(plan)
     wanted = set(plan.positions)
     with RunStore(target) as finished_runs:
-        found, discarded = finished_runs.finished(wanted)
+        kept = plan.recording.histories if plan.histories else ()
+        required = [*plan.recording.peaks, *(f"history_{h}" for h in kept)]
+        found, discarded = finished_runs.finished(wanted, required)
         todo = [k for k in plan.positions if k not in found]
         progress.planned(len(wanted), len(found), discarded)
         result = plan.result(outcome.status, outcome.peaks, outcome.diagnostics)  # filled in place
@@ -202,8 +204,7 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
                 _compile(plan, progress)  # Ctrl-C as usual: no file is written meanwhile
             with interrupts_at_safe_points() as check:
                 for run, status, peaks, histories, diagnostics in read_finished(
-                        list(found.values()), plan.recording.peaks,
-                        plan.recording.histories if plan.histories else ()):
+                        list(found.values()), plan.recording.peaks, kept):
                     check()
                     place(run.key, status, peaks, histories, diagnostics)
                 if todo:
@@ -213,7 +214,7 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
                 progress.writing(target)
                 out.commit()
         except KeyboardInterrupt:  # what is finished stays in the folder; the result is untouched
-            raise CampaignInterrupted(len(finished_runs.finished(wanted)[0]), len(wanted),
+            raise CampaignInterrupted(len(finished_runs.finished(wanted, required)[0]), len(wanted),
                                       finished_runs.folder) from None
         finally:
             out.close()

@@ -124,12 +124,15 @@ class RunStore:
             np.savez(handle, **arrays)
         os.replace(tmp, path)
 
-    def finished(self, wanted):
+    def finished(self, wanted, required=()):
         """Where each wanted run key is already done, and how many stored runs are not wanted.
 
         Parameters
         ----------
         wanted : set of str
+        required : sequence of str
+            The variables a run must have been stored with (``peak_displacement``, ``history_displacement``...):
+            a piece or a previous result without one of them (made by another seisframe) is not used.
 
         Returns
         -------
@@ -138,7 +141,7 @@ class RunStore:
             Runs kept on disk whose keys the campaign no longer has.
         """
         found, discarded = {}, 0
-        for key, at in _result_keys(self.result_path):
+        for key, at in _result_keys(self.result_path, [n.removeprefix("history_") for n in required]):
             if key in wanted:
                 found[key] = Finished(key, self.result_path, at, True)
             else:
@@ -147,6 +150,8 @@ class RunStore:
             try:
                 with np.load(piece, allow_pickle=False) as data:
                     keys = data["keys"]
+                    if not set(required) <= set(data.files):
+                        continue  # made by another seisframe: run again
             except (OSError, ValueError, KeyError):
                 continue  # not a piece of ours
             for row, key in enumerate(keys.astype(str)):
@@ -157,15 +162,16 @@ class RunStore:
         return found, discarded
 
 
-def _result_keys(path):
-    """(key, run index) of every run of a previous result at path; nothing if there is none."""
+def _result_keys(path, required=()):
+    """(key, run index) of every run of a previous result at path; nothing if there is none or it lacks
+    a required variable."""
     if not Path(path).is_file():
         return []
     import netCDF4
 
     try:
         with netCDF4.Dataset(path) as nc:
-            if "run_key" not in nc.variables:
+            if "run_key" not in nc.variables or not set(required) <= set(nc.variables):
                 return []
             keys = np.asarray(nc.variables["run_key"][...]).astype(str)
     except OSError:

@@ -80,7 +80,7 @@ class Recording:
     @property
     def histories(self) -> tuple:
         """The history variables, in order (`seisframe.vocabulary.HISTORIES`)."""
-        return (*self.quantities, *("drift",) * bool(self.drifts),
+        return (*self.quantities, *("drift_ratio",) * bool(self.drifts),
                 *("mesh_displacement", "end_slope") * self.shapes)
 
     @property
