@@ -1,0 +1,180 @@
+"""What an engineer computes first, stored by the campaign: interstorey drift ratios, base shear, the
+peaks of the dynamic part, and (``[output] shapes``) every mesh node's displacement and each element
+end's slope; checked against closed forms of the statics and against the stored histories."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from campaigns import PORTAL_FRAME, run_cli, run_dataset
+from seisframe.config import load_campaign
+
+ROOT = Path(__file__).resolve().parents[1]
+CHECK = ROOT.parent / "shared" / "checks" / "check_result.py"
+ELCENTRO = ROOT / "data" / "records" / "peer-classic" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+
+E, I, A, P, L = 2.0e11, 1.0e-5, 1.0e-2, 1000.0, 2.0
+
+CANTILEVER = f"""
+title = "cantilever under a tip load"
+[sections.s]
+E = {E}
+A = {A}
+I = {I}
+rho = 7850.0
+[frame]
+nodes = {{ A = [0.0, 0.0], B = [0.0, {L}] }}
+members = [{{ from = "A", to = "B", section = "s", elements = 4 }}]
+supports = {{ A = "fixed" }}
+loads = {{ B = [{P}, 0.0] }}
+gravity = 0.0
+[analysis]
+formulation = "linear"
+dt = 0.001
+duration = 0.01
+initial = "static"
+[output]
+path = "out.nc"
+nodes = ["A", "B"]
+quantities = ["displacement", "reaction", "base_shear"]
+drifts = [["B", "A"]]
+shapes = true
+"""
+
+
+def campaign(tmp_path, text, name="c.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return load_campaign(path)
+
+
+def check_result(path):
+    done = subprocess.run([sys.executable, str(CHECK), str(path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+@pytest.fixture(scope="module")
+def cantilever(tmp_path_factory):
+    return run_dataset(campaign(tmp_path_factory.mktemp("cantilever"), CANTILEVER))
+
+
+def test_the_tip_slope_and_deflection_are_euler_bernoulli_s(cantilever):
+    """A clamped column under a horizontal tip load P, at rest in its static state: the stored slope at
+    the tip is (−θ, 1)·… with θ = PL²/2EI, the tip's deflection PL³/3EI, along the whole (constant) run."""
+    tip = cantilever.mesh_node.values.tolist().index("B")
+    deflection = cantilever.mesh_displacement.isel(mesh_node=tip).sel(axis="x").values
+    np.testing.assert_allclose(deflection, P * L**3 / (3 * E * I), rtol=1e-9)
+    last = int(np.flatnonzero(cantilever.element_node.values[:, 1] == tip)[0])  # the element ending at the tip
+    slope = cantilever.end_slope.isel(element=last, element_end=1).values  # global dr/dx along the column
+    np.testing.assert_allclose(slope[..., 0], P * L**2 / (2 * E * I), rtol=1e-9)  # dx/ds: the rotation
+    np.testing.assert_allclose(slope[..., 1], 1.0, atol=1e-12)  # dy/ds: no stretch under a shear load
+    base = int(np.flatnonzero(cantilever.element_node.values[:, 0] == 0)[0])  # the element leaving A
+    np.testing.assert_allclose(cantilever.end_slope.isel(element=base, element_end=0).values[..., 0], 0.0,
+                               atol=1e-15)  # clamped
+
+
+def test_every_mesh_node_s_deflection_is_the_closed_form(cantilever):
+    """w(y) = P y² (3L − y) / 6EI at each mesh node, and the kept nodes' displacement is the same."""
+    y = cantilever.mesh_node_position.sel(axis="y").values
+    w = P * y**2 * (3 * L - y) / (6 * E * I)
+    np.testing.assert_allclose(cantilever.mesh_displacement.sel(axis="x").isel(time=-1).values.squeeze(), w,
+                               rtol=1e-9, atol=1e-18)
+    kept = cantilever.mesh_displacement.sel(mesh_node=cantilever.node.values).values
+    np.testing.assert_array_equal(kept, cantilever.displacement.values)
+
+
+def test_base_shear_drift_and_the_dynamic_part_at_rest(cantilever):
+    """Base shear is minus the applied horizontal load; the drift ratio of B over A is its deflection over
+    L; at rest their dynamic part is zero while the totals are the static values."""
+    np.testing.assert_allclose(cantilever.base_shear.values, -P, rtol=1e-9)
+    np.testing.assert_allclose(cantilever.peak_base_shear.values, P, rtol=1e-9)
+    np.testing.assert_allclose(cantilever.drift_ratio.values, P * L**2 / (3 * E * I), rtol=1e-9)
+    assert cantilever.drift_height.values.tolist() == [L]
+    assert cantilever.drift.values.tolist() == ["B-A"]
+    for name in ("displacement", "reaction", "base_shear", "drift_ratio"):
+        assert float(np.abs(cantilever[f"peak_dynamic_{name}"]).max()) < 1e-12 * float(
+            np.abs(cantilever[f"peak_{name}"]).max()), name
+    assert cantilever.base_shear.attrs["units"] == "N" and cantilever.drift_ratio.attrs["units"] == "1"
+
+
+def test_the_result_with_the_new_outputs_passes_the_format_check(cantilever, tmp_path):
+    path = tmp_path / "c.nc"
+    cantilever.to_netcdf(path)
+    check_result(path)
+
+
+@pytest.fixture(scope="module")
+def shaken(tmp_path_factory):
+    text = PORTAL_FRAME + f"""
+[damping]
+zeta = [0.05]
+[[records]]
+name = "elcentro"
+file = "{ELCENTRO.as_posix()}"
+[scale]
+factor = [0.5, 1.0]
+[analysis]
+formulation = "linear"
+dt = 0.01
+duration = 3.0
+[output]
+path = "out.nc"
+nodes = ["A", "B", "C", "D"]
+quantities = ["displacement", "acceleration", "reaction", "base_shear"]
+drifts = [["B", "A"], ["C", "D"]]
+"""
+    return run_dataset(campaign(tmp_path_factory.mktemp("portal"), text))
+
+
+def test_under_a_record_the_outputs_are_their_histories_reduced(shaken):
+    """Drift ratio = (u_x upper − u_x lower) / height; base shear = Σ horizontal reactions; each peak is
+    max |h| and each dynamic peak max |h − h(t=0)| of the stored history."""
+    u = shaken.displacement.sel(axis="x")
+    for pair, (upper, lower) in zip(shaken.drift.values, [("B", "A"), ("C", "D")]):
+        expected = (u.sel(node=upper) - u.sel(node=lower)) / 3.0
+        np.testing.assert_allclose(shaken.drift_ratio.sel(drift=pair).values, expected.values, rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(shaken.base_shear.values, shaken.reaction.sel(axis="x").sum("support").values,
+                               rtol=1e-12, atol=1e-9)
+    for name in ("displacement", "reaction", "base_shear", "drift_ratio"):
+        h = shaken[name]
+        np.testing.assert_allclose(shaken[f"peak_{name}"].values, np.abs(h).max("time").values, rtol=1e-15)
+        np.testing.assert_allclose(shaken[f"peak_dynamic_{name}"].values,
+                                   np.abs(h - h.isel(time=0)).max("time").values, rtol=1e-15)
+    # linear: the dynamic part doubles with the record, the total (with the weight's share) does not
+    for name in ("reaction", "base_shear", "drift_ratio"):
+        half, whole = (shaken[f"peak_dynamic_{name}"].sel(scale=s) for s in (0.5, 1.0))
+        np.testing.assert_allclose(whole.values, 2 * half.values, rtol=1e-9, atol=1e-9, err_msg=name)
+    total = shaken.peak_reaction.sel(axis="y")
+    assert float((total.sel(scale=1.0) / total.sel(scale=0.5)).max()) < 1.9
+
+
+def test_peaks_only_keeps_the_same_engineering_peaks(shaken, tmp_path):
+    text = shaken.attrs["campaign"].replace("[output]", "[output]\nhistories = false")
+    text = text.replace(f'file = "{ELCENTRO.as_posix()}"', f'file = "{ELCENTRO.as_posix()}"')
+    peaks = run_dataset(campaign(tmp_path, text))
+    assert "drift_ratio" not in peaks and "base_shear" not in peaks
+    for name in ("peak_drift_ratio", "peak_dynamic_drift_ratio", "peak_base_shear", "peak_dynamic_displacement"):
+        np.testing.assert_array_equal(peaks[name].values, shaken[name].values, err_msg=name)
+
+
+@pytest.mark.parametrize("drifts, message", [
+    ('[["B", "Z"]]', "output.drifts[0]: unknown node 'Z'"),
+    ('[["A", "B"]]', "output.drifts[0]: the upper node 'A' must be above the lower 'B'"),
+])
+def test_a_bad_drift_pair_is_one_line_naming_the_key(tmp_path, drifts, message):
+    text = PORTAL_FRAME + f'[analysis]\nduration = 0.1\ndt = 0.01\n[output]\npath = "out.nc"\ndrifts = {drifts}\n'
+    (tmp_path / "c.toml").write_text(text)
+    done = run_cli("run", tmp_path / "c.toml")
+    assert done.exit_code != 0 and message in done.output, done.output
+    assert not (tmp_path / "out.nc").exists()
+
+
+def test_shapes_refuse_variants_that_mesh_differently(tmp_path):
+    text = (PORTAL_FRAME.replace('"sections.steel.I" = [5.0e-5, 1.0e-4]', '"frame.members.0.elements" = [2, 3]')
+            + '[analysis]\nduration = 0.1\ndt = 0.01\n[output]\npath = "out.nc"\nshapes = true\n')
+    (tmp_path / "c.toml").write_text(text)
+    done = run_cli("run", tmp_path / "c.toml")
+    assert done.exit_code != 0 and "output.shapes: the variants mesh differently" in done.output, done.output
+    assert not (tmp_path / "out.nc").exists()
