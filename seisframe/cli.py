@@ -160,10 +160,30 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
             hz = v.omega[: cv.analysis.modes] / (2 * np.pi)
             typer.echo("  frequencies (Hz): " + " ".join(f"{f:.4g}" for f in hz)
                        + (f"  [{v.rigid} rigid-body mode(s)]" if v.rigid else ""))
+            typer.echo(_modal_table(v, cv.analysis.modes))
             dt_cr = critical_step(m, cv.analysis.formulation, v.initial)
             typer.echo(f"  critical central-difference step (undamped): {dt_cr:.3g} s")
     except SeisframeError as error:
         _fail(error)
+
+
+def _modal_table(variant, n_modes) -> str:
+    """The modes as `check` prints them: period, frequency, Γ and effective mass (% of the frame's) along x and y."""
+    from .campaign import participation
+
+    factor, mass, participating = participation(variant, n_modes)
+    total = variant.model.total_mass
+    lines = ["  mode  period (s)  freq (Hz)   Γx        Γy        Mx* (%)  cum.   My* (%)  cum."]
+    cumulative = np.nancumsum(mass, axis=0) / total * 100
+    for m in range(min(n_modes, len(variant.omega))):
+        w = variant.omega[m]
+        period = f"{2 * np.pi / w:10.4g}" if w > 0 else "     rigid"
+        lines.append(f"  {m + 1:4d}  {period}  {w / (2 * np.pi):9.4g}  {factor[m, 0]:8.3g}  {factor[m, 1]:8.3g}  "
+                     f"{mass[m, 0] / total * 100:7.2f} {cumulative[m, 0]:6.1f}  {mass[m, 1] / total * 100:7.2f} "
+                     f"{cumulative[m, 1]:6.1f}")
+    lines.append(f"  frame mass {total:.5g} kg; every mode together moves {participating[0] / total * 100:.1f} % (x), "
+                 f"{participating[1] / total * 100:.1f} % (y) of it (the rest sits on the supports)")
+    return "\n".join(lines)
 
 
 _LIMITS = {

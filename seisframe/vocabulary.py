@@ -126,6 +126,11 @@ MEASURES = {
 
 VARIABLES = {  # name: (units, long name) of every other variable of a result
     "frequency": ("Hz", "natural frequency about the initial state (0: rigid-body mode)"),
+    "natural_period": ("s", "natural period about the initial state (NaN: rigid-body mode)"),
+    "participation_factor": ("1", "modal participation factor of the stored mode shape in a ground motion along the axis"),
+    "effective_modal_mass": ("kg", "effective modal mass in a ground motion along the axis"),
+    "participating_mass": ("kg", "sum over every mode of the effective modal masses: the mass the ground moves through the frame"),
+    "total_mass": ("kg", "mass of the frame: members and lumped masses"),
     "mode_shape": ("1", "mode shape, largest position component 1"),
     "rigid_modes": ("1", "number of rigid-body (zero-frequency) modes"),
     "static_displacement": ("m", "static displacement under gravity and loads"),

@@ -178,3 +178,38 @@ def test_shapes_refuse_variants_that_mesh_differently(tmp_path):
     done = run_cli("run", tmp_path / "c.toml")
     assert done.exit_code != 0 and "output.shapes: the variants mesh differently" in done.output, done.output
     assert not (tmp_path / "out.nc").exists()
+
+
+def test_a_uniform_cantilever_s_effective_masses_are_the_continuum_s(tmp_path):
+    """Uniform clamped column, horizontal ground motion: modes 1-3 carry 61.31 %, 18.83 % and 6.47 %
+    of its mass, and Γ₁ = 1.566 for the mode shape of unit tip displacement (Chopra, Dynamics of
+    Structures, §16.1: the Euler-Bernoulli cantilever). A modal result stores them; `check` prints them."""
+    text = f"""
+[sections.s]
+E = 2.0e11
+A = 1.0
+I = 1.0e-4
+rho = 7850.0
+[frame]
+nodes = {{ A = [0.0, 0.0], B = [0.0, 10.0] }}
+members = [{{ from = "A", to = "B", section = "s", elements = 20 }}]
+supports = {{ A = "fixed" }}
+gravity = 0.0
+[analysis]
+type = "modal"
+initial = "undeformed"
+modes = 3
+[output]
+path = "modes.nc"
+"""
+    ds = run_dataset(campaign(tmp_path, text))
+    ratio = (ds.effective_modal_mass.sel(axis="x") / ds.total_mass).values[0]
+    np.testing.assert_allclose(ratio, [0.6131, 0.1883, 0.0647], atol=2e-4)
+    np.testing.assert_allclose(ds.total_mass.values, 7850.0 * 10.0, rtol=1e-12)
+    np.testing.assert_allclose(abs(float(ds.participation_factor.sel(axis="x", mode=1)[0])), 1.566, atol=1e-3)
+    np.testing.assert_allclose(ds.natural_period.values, 1 / ds.frequency.values, rtol=1e-15)
+    assert float(ds.effective_modal_mass.sel(axis="y").max()) < 1e-9 * float(ds.total_mass[0])  # no axial mode
+    ds.to_netcdf(tmp_path / "copy.nc")
+    check_result(tmp_path / "copy.nc")
+    done = run_cli("check", tmp_path / "c.toml")
+    assert done.exit_code == 0 and "61.31" in done.output, done.output

@@ -4,10 +4,10 @@ from ._inputs import InputFilteredWarning, read_inputs, scale_factors, time_grid
 from ._plan import DynamicPlan, plan_dynamic
 from ._run import CampaignReport, Progress, output_path, run_campaign
 from ._schedule import dask_client, execute
-from ._variants import Variant, damping_table, mesh_layout, output_nodes, prepare_variant
+from ._variants import Variant, damping_table, mesh_layout, output_nodes, participation, prepare_variant
 
 __all__ = [
     "run_campaign", "CampaignReport", "Progress", "output_path", "plan_dynamic", "DynamicPlan", "BatchTask",
     "BatchResult", "run_batch", "execute", "dask_client", "InputFilteredWarning", "read_inputs", "scale_factors", "time_grid", "unit_ground",
-    "Variant", "damping_table", "mesh_layout", "output_nodes", "prepare_variant",
+    "Variant", "damping_table", "mesh_layout", "output_nodes", "participation", "prepare_variant",
 ]

@@ -26,7 +26,7 @@ from ._batch import BatchTask
 from ._outputs import recording
 from ._inputs import (DEFAULT_SPECTRUM_PERIODS, applied_measures, input_measures, processing_note, read_inputs, scale_factors,
                       time_grid, unit_ground)
-from ._variants import (at_nodes, check_explicit, damping_ratios, damping_table, frequencies, mesh_layout, output_nodes,
+from ._variants import (at_nodes, check_explicit, damping_ratios, damping_table, frequencies, mesh_layout, output_nodes, participation,
                         prepare_variant)
 
 __all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "BATCH_BYTES", "MAX_BATCH"]
@@ -76,12 +76,15 @@ def frame_info(campaign_file, variants, nodes) -> FrameInfo:
     """What every result holds about the frame."""
     c = campaign_file.campaign
     model = variants[0].model
+    factor, mass, participating = zip(*(participation(v, c.analysis.modes) for v in variants))
     return FrameInfo(
         kind=c.analysis.type, campaign_text=campaign_file.text, analysis=c.analysis,
         variant_keys=campaign_file.variant_keys, variant_values=campaign_file.variant_values, nodes=nodes,
         node_position=model.node_position[[model.node_names.index(n) for n in nodes]],
         frequency=np.array([frequencies(v, c.analysis.modes) for v in variants]),
-        layout=mesh_layout(campaign_file.variants[0], model))
+        layout=mesh_layout(campaign_file.variants[0], model), participation_factor=np.array(factor),
+        effective_mass=np.array(mass), participating_mass=np.array(participating),
+        total_mass=np.array([v.model.total_mass for v in variants]))
 
 
 @dataclass

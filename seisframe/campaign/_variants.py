@@ -126,6 +126,40 @@ def mode_shapes(variant, model, nodes, n_modes):
     return shapes
 
 
+def participation(variant, n_modes):
+    """Modal participation of the first modes in a ground motion along x and along y.
+
+    With mass-normalised modes φᵢ (φᵢᵀMφᵢ = 1) and ``Lᵢ = φᵢᵀ M ι`` (ι the ground motion's influence on
+    the free coordinates, `Model.ground`), the effective modal mass is ``Lᵢ²`` (kg); the participation
+    factor ``Γᵢ = Lᵢ / (ψᵢᵀMψᵢ)`` is given for the stored mode shape ψᵢ (largest position component
+    1), so that ``Γᵢ ψᵢ`` is the mode's share of a unit ground displacement.
+
+    Returns
+    -------
+    factor : ndarray (n_modes, 2)
+        Γ, 1 (NaN past the last mode).
+    effective_mass : ndarray (n_modes, 2)
+        kg (NaN past the last mode).
+    participating : ndarray (2,)
+        Σ over every mode of the effective masses, kg: the mass the ground moves through the frame
+        (the total less what the supports carry directly).
+    """
+    model = variant.model
+    factor, mass = np.full((n_modes, 2), np.nan), np.full((n_modes, 2), np.nan)
+    participating = np.zeros(2)
+    k = min(n_modes, variant.shapes.shape[1])
+    positions = model.node_index[model.node_index >= 0]
+    for j, direction in enumerate("xy"):
+        load = variant.shapes.T @ model.ground(direction)[0]  # Lᵢ of every mode
+        participating[j] = float(load @ load)
+        mass[:k, j] = load[:k] ** 2
+        for m in range(k):
+            phi = variant.shapes[positions, m]
+            peak = phi[np.argmax(np.abs(phi))] if phi.size else 1.0
+            factor[m, j] = load[m] * (peak if peak != 0 else 1.0)
+    return factor, mass, participating
+
+
 def frequencies(variant, n_modes):
     out = np.full(n_modes, np.nan)
     k = min(n_modes, len(variant.omega))

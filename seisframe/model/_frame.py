@@ -86,6 +86,9 @@ class Model:
         ``element_reaction_index`` (n_el, 4) they give the support forces.
     half_bandwidth : int
         Half-bandwidth of every matrix any state can produce (the structural pattern, not the values).
+    total_mass : float
+        Mass of the frame, members and lumped masses, supported coordinates included: ``ιᵀ M ι`` of the
+        rigid translation of every coordinate, kg.
     """
 
     node_names: list
@@ -119,6 +122,7 @@ class Model:
     reaction_load: np.ndarray
     n_frame_nodes: int
     half_bandwidth: int
+    total_mass: float = 0.0
 
     def ground(self, direction="x"):
         """``(M ι, ι, (M ι) on the reaction rows)`` of a ground motion along x or y (kg, 1, kg)."""
@@ -402,4 +406,5 @@ def build_model(frame, sections) -> Model:
         reaction_load=load[rows],
         n_frame_nodes=len(frame.nodes),
         half_bandwidth=bandwidth,
+        total_mass=float(influence_full @ mass @ influence_full),
     )

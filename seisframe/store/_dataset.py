@@ -93,6 +93,14 @@ def _base(frame: FrameInfo) -> xr.Dataset:
         **_layout_coords(frame.layout),
     }, attrs=_attrs(frame))
     ds["frequency"] = (("variant", "mode"), frame.frequency, attributes("frequency"))
+    with np.errstate(divide="ignore"):
+        period = np.where(frame.frequency > 0, 1.0 / frame.frequency, np.nan)
+    ds["natural_period"] = (("variant", "mode"), period, attributes("natural_period"))
+    ds["participation_factor"] = (("variant", "mode", "axis"), frame.participation_factor,
+                                  attributes("participation_factor"))
+    ds["effective_modal_mass"] = (("variant", "mode", "axis"), frame.effective_mass, attributes("effective_modal_mass"))
+    ds["participating_mass"] = (("variant", "axis"), frame.participating_mass, attributes("participating_mass"))
+    ds["total_mass"] = (("variant",), frame.total_mass, attributes("total_mass"))
     return ds
 
 

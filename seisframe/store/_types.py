@@ -123,6 +123,14 @@ class FrameInfo:
     frequency : ndarray (variant, mode)
         Natural frequencies about the initial state, Hz (NaN past the last mode).
     layout : MeshLayout
+    participation_factor : ndarray (variant, mode, 2)
+        Γ of each mode (for the stored mode shape) in a ground motion along x and y, 1.
+    effective_mass : ndarray (variant, mode, 2)
+        Effective modal mass along x and y, kg.
+    participating_mass : ndarray (variant, 2)
+        Σ of the effective masses over every mode, kg.
+    total_mass : ndarray (variant,)
+        Mass of the frame, kg.
     """
 
     kind: str
@@ -134,6 +142,10 @@ class FrameInfo:
     node_position: np.ndarray
     frequency: np.ndarray
     layout: MeshLayout
+    participation_factor: np.ndarray
+    effective_mass: np.ndarray
+    participating_mass: np.ndarray
+    total_mass: np.ndarray
 
 
 @dataclass(frozen=True)
