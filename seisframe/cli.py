@@ -132,7 +132,8 @@ def run(
 @app.command()
 def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")):
     """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies."""
-    from .campaign import prepare_variant, read_inputs
+    from .campaign import prepare_variant, read_inputs, warn_target_coverage
+    from .campaign._plan import target_heading, target_line
     from .config import load_campaign
     from .records import pga
     from .solvers import critical_step
@@ -147,8 +148,13 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
         for record in records:
             typer.echo(f"record {record.name}: {record.npts} points of {record.dt:g} s, PGA {pga(record):.4g} m/s^2"
                        f" ({record.metadata.get('event', '')})")
-        if cf.campaign.analysis.type == "dynamic":
+        dynamic = cf.campaign.analysis.type == "dynamic"
+        if dynamic:
             typer.echo(_run_plan(cf, records))
+        targeted = dynamic and records and cf.target is not None
+        if targeted:
+            typer.echo(target_heading(cf))
+        prepared = []
         for i, cv in enumerate(cf.variants):
             v = prepare_variant(cv)
             m = v.model
@@ -162,6 +168,11 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
                        + (f"  [{v.rigid} rigid-body mode(s)]" if v.rigid else ""))
             dt_cr = critical_step(m, cv.analysis.formulation, v.initial)
             typer.echo(f"  critical central-difference step (undamped): {dt_cr:.3g} s")
+            if targeted:
+                typer.echo(target_line(cf, v, i))
+            prepared.append(v)
+        if targeted:
+            warn_target_coverage(cf, prepared)
     except SeisframeError as error:
         _fail(error)
 

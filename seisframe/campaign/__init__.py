@@ -1,13 +1,14 @@
 """Campaigns: the grid of variants × damping × scale × record, planned, batched and run to a result file."""
 from ._batch import BatchResult, BatchTask, run_batch
 from ._inputs import InputFilteredWarning, read_inputs, scale_factors, time_grid, unit_ground
-from ._plan import DynamicPlan, plan_dynamic
+from ._plan import DynamicPlan, plan_dynamic, scale_periods, warn_target_coverage
 from ._run import CampaignReport, Progress, output_path, run_campaign
 from ._schedule import dask_client, execute
 from ._variants import Variant, damping_table, mesh_layout, output_nodes, prepare_variant
 
 __all__ = [
-    "run_campaign", "CampaignReport", "Progress", "output_path", "plan_dynamic", "DynamicPlan", "BatchTask",
+    "run_campaign", "CampaignReport", "Progress", "output_path", "plan_dynamic", "DynamicPlan", "scale_periods",
+    "warn_target_coverage", "BatchTask",
     "BatchResult", "run_batch", "execute", "dask_client", "InputFilteredWarning", "read_inputs", "scale_factors", "time_grid", "unit_ground",
     "Variant", "damping_table", "mesh_layout", "output_nodes", "prepare_variant",
 ]

@@ -28,7 +28,8 @@ from ._inputs import (DEFAULT_SPECTRUM_PERIODS, applied_measures, input_measures
 from ._variants import (at_nodes, check_explicit, damping_ratios, damping_table, frequencies, mesh_layout, output_nodes,
                         prepare_variant)
 
-__all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "BATCH_BYTES", "MAX_BATCH"]
+__all__ = ["DynamicPlan", "plan_dynamic", "frame_info", "same_nodes", "scale_periods", "warn_target_coverage",
+           "target_heading", "target_line", "BATCH_BYTES", "MAX_BATCH"]
 
 MAX_BATCH = 64
 """Most runs in one batch."""
@@ -97,6 +98,8 @@ class DynamicPlan:
         ζ achieved at the first modes (NaN for rigid ones).
     applied : dict of str to ndarray (record,)
         Intensity measures of the unscaled records as applied on the analysis grid.
+    scale_period : ndarray (variant,) or None
+        The period of the Sa scaling, s (``[scale] sa`` only).
     """
 
     campaign_file: object
@@ -113,6 +116,7 @@ class DynamicPlan:
     keys: np.ndarray
     damping_ratio: np.ndarray
     applied: dict
+    scale_period: np.ndarray | None = None
 
     @property
     def campaign(self):
@@ -207,7 +211,18 @@ class DynamicPlan:
             out.measures, out.spectrum = input_measures(self.records, periods)
             out.applied_measures = self.applied
             out.periods = periods
+            self._target(out)
         return out
+
+    def _target(self, out: DynamicResult):
+        """Put the scaling period and the target spectrum (where the campaign has them) into the result."""
+        out.scale_period = self.scale_period
+        target = self.campaign_file.target
+        if target is None:
+            return
+        out.target_period, out.target_spectrum, out.target_file = target.period, target.sa, target.file.name
+        if self.scale_period is not None:
+            out.target_at_scale_period = np.array([target.at(t) for t in self.scale_period])
 
     def empty_outcome(self):
         """Status ("failed" until a run says otherwise), NaN peaks and diagnostics of the whole grid."""
@@ -255,6 +270,94 @@ def _run_keys(campaign_file, plan_parts) -> np.ndarray:
     return keys
 
 
+def scale_periods(campaign_file, variants):
+    """The period T of each variant's Sa(T, 5 %) scaling: ``[scale] period``, or its first-mode period.
+
+    Parameters
+    ----------
+    campaign_file : CampaignFile
+    variants : list of Variant
+        Prepared (their modes known).
+
+    Returns
+    -------
+    ndarray (variant,) or None
+        s (inf for a variant without a flexible mode); None unless the scale axis is ``sa``.
+    """
+    if campaign_file.campaign.scale.kind != "sa":
+        return None
+    return np.array([cv.scale.period if cv.scale.period is not None else v.first_period
+                     for cv, v in zip(campaign_file.variants, variants)], dtype=float)
+
+
+def warn_target_coverage(campaign_file, variants, periods=None):
+    """Warn (`ImplausibleValueWarning`, one line each) where the target spectrum does not cover a
+    variant's scaling period or first-mode period; nothing without ``[scale] target``.
+
+    Parameters
+    ----------
+    campaign_file : CampaignFile
+    variants : list of Variant
+    periods : ndarray (variant,), optional
+        The scaling periods (default: `scale_periods`).
+    """
+    from ..config import target_coverage, warn_implausible
+
+    target = campaign_file.target
+    if target is None:
+        return
+    periods = scale_periods(campaign_file, variants) if periods is None else periods
+    first = np.array([v.first_period for v in variants], dtype=float)
+    if periods is None:
+        asked = {"the first-mode period": first}
+    elif np.array_equal(periods, first):
+        asked = {"the scaling period (the first-mode period)": periods}
+    else:
+        asked = {"the scaling period": periods, "the first-mode period": first}
+    for message in target_coverage(target, asked):
+        warn_implausible(message, campaign_file.path)
+
+
+def target_heading(campaign_file) -> str:
+    """The target spectrum in one line: file, periods (s), Sa range (m/s^2), the time factor applied."""
+    target = campaign_file.target
+    timed = f" (the file's periods times [scale] time = {target.time_factor:g})" if target.time_factor != 1.0 else ""
+    return f"target spectrum (scale.target): {target.describe()}{timed}"
+
+
+def target_line(campaign_file, variant, index) -> str:
+    """The target at one variant's scaling period (``[scale] sa``) or first-mode period, and the scale
+    levels of ``[scale] sa`` as multiples of it.
+
+    Parameters
+    ----------
+    campaign_file : CampaignFile
+        With a target.
+    variant : Variant
+        Prepared.
+    index : int
+        The variant's index.
+
+    Returns
+    -------
+    str
+    """
+    from ..records import STANDARD_GRAVITY
+
+    target, scale = campaign_file.target, campaign_file.variants[index].scale
+    scaled = scale.kind == "sa" and scale.period is not None
+    period = float(scale.period if scaled else variant.first_period)
+    what = "scaling period T" if scale.kind == "sa" else "first-mode period T1"
+    sa = target.at(period)
+    if not np.isfinite(sa):
+        return (f"  target at the {what} = {period:.4g} s: outside the target ({target.period[0]:.4g} to "
+                f"{target.period[-1]:.4g} s)")
+    line = f"  target at the {what} = {period:.4g} s: Sa {sa:.4g} m/s^2 ({sa / STANDARD_GRAVITY:.3g} g)"
+    if scale.kind == "sa":
+        line += "; scale.sa = " + ", ".join(f"{v / sa:.3g}" for v in scale.sa) + " x the target"
+    return line
+
+
 def plan_dynamic(campaign_file, force=False) -> DynamicPlan:
     """Read the records, prepare every variant, check the steps; the plan of every run.
 
@@ -279,9 +382,12 @@ def plan_dynamic(campaign_file, force=False) -> DynamicPlan:
         limits[iv] = check_explicit(cv, v, iv, dt, force)
     rayleigh = np.array([pairs for pairs, _ in tables], dtype=float).reshape(len(variants), -1, 2)
     keys = _run_keys(campaign_file, (dt, n_steps, factors, rayleigh, nodes))
+    periods = scale_periods(campaign_file, variants) if records else None
+    if records:
+        warn_target_coverage(campaign_file, variants, periods)
     return DynamicPlan(campaign_file=campaign_file, variants=variants, nodes=nodes, records=records, dt=dt,
                        n_steps=n_steps, unit=unit, factors=factors, rayleigh=rayleigh, damping_values=tables[0][1],
                        critical_step=limits, keys=keys,
                        damping_ratio=np.array([damping_ratios(v, pairs, c.analysis.modes)
                                                for v, (pairs, _) in zip(variants, tables)]),
-                       applied=applied_measures(campaign_file, records, unit, dt))
+                       applied=applied_measures(campaign_file, records, unit, dt), scale_period=periods)

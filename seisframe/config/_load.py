@@ -12,6 +12,7 @@ from pydantic import ValidationError
 from .._errors import SeisframeError
 from ._plausible import implausible_values, warn_implausible
 from ._schema import Campaign
+from ._target import TARGET_KEY, TargetSpectrum, read_target
 
 __all__ = ["CampaignFile", "load_campaign", "validate"]
 
@@ -34,6 +35,8 @@ class CampaignFile:
         One tuple of values per variant: the Cartesian product of the [variants] lists.
     variants : list of Campaign
         One validated campaign per variant.
+    target : TargetSpectrum or None
+        The target spectrum of ``[scale] target``, read and checked, its periods times ``[scale] time``.
     """
 
     path: Path
@@ -42,6 +45,7 @@ class CampaignFile:
     variant_keys: list = field(default_factory=list)
     variant_values: list = field(default_factory=list)
     variants: list = field(default_factory=list)
+    target: TargetSpectrum | None = None
 
     @property
     def folder(self) -> Path:
@@ -123,14 +127,25 @@ def _expand(raw: dict, source: str):
     return keys, values, variants
 
 
+def _target(path: Path, campaign, variants) -> TargetSpectrum | None:
+    """The target spectrum of the campaign (one for all variants), or None without ``[scale] target``."""
+    scale = campaign.scale
+    for variant in variants:
+        if (variant.scale.target, variant.scale.target_units) != (scale.target, scale.target_units):
+            raise SeisframeError(f"{path}: variants: {TARGET_KEY} is one file for the whole campaign; do not vary it")
+    if scale.target is None:
+        return None
+    return read_target((path.parent / scale.target).resolve(), scale.target_units or "m/s2", scale.time, path)
+
+
 def load_campaign(path) -> CampaignFile:
     """Read, validate and expand a campaign file.
 
     Raises
     ------
     SeisframeError
-        When the file is missing, is not TOML, or any key is wrong (NaN and infinity included); the
-        message names it.
+        When the file is missing, is not TOML, or any key is wrong (NaN and infinity included), or the
+        target spectrum file of ``[scale] target`` is missing or wrong; the message names it.
 
     Warns
     -----
@@ -149,6 +164,7 @@ def load_campaign(path) -> CampaignFile:
         raise SeisframeError(f"{path}: not valid TOML: {error}") from None
     campaign = validate({k: v for k, v in raw.items() if k != "variants"}, str(path))
     keys, values, variants = _expand(raw, str(path))
+    target = _target(path, campaign, variants)
     seen = set()
     for variant in variants:
         for message in implausible_values(variant):
@@ -156,4 +172,4 @@ def load_campaign(path) -> CampaignFile:
                 seen.add(message)
                 warn_implausible(message, path)
     return CampaignFile(path=path.resolve(), text=text, campaign=campaign, variant_keys=keys,
-                        variant_values=values, variants=variants)
+                        variant_values=values, variants=variants, target=target)

@@ -30,11 +30,16 @@ record PGA (file units)    0.01 .. 30 m/s^2       no horizontal record has excee
                                                   x981, m/s^2 read as g x9.8, g read as gal /981
 record step                <= 0.1 s               accelerographs sample at 50-200 Hz: a time column
                                                   in ms?
+``scale.target`` periods   cover the scaling      a target that stops short of the period the scale
+                           period and T1          levels are read at says nothing there: periods
+                                                  in ms, or a prototype's target given at model
+                                                  time (its periods are multiplied by [scale] time)?
 =========================  =====================  ==================================================
 
 The record checks are made where the record is read (`seisframe.records.read_record`, bounds
-`PLAUSIBLE_PGA` and `PLAUSIBLE_MAX_STEP` there), the others when a campaign file is loaded
-(`load_campaign`), once per value over the variants.
+`PLAUSIBLE_PGA` and `PLAUSIBLE_MAX_STEP` there), the target's where the variants' periods are known
+(`target_coverage`, called by ``seisframe run`` and ``check``), the others when a campaign file is
+loaded (`load_campaign`), once per value over the variants.
 """
 from __future__ import annotations
 
@@ -45,7 +50,7 @@ import numpy as np
 
 from .._errors import SeisframeWarning
 
-__all__ = ["ImplausibleValueWarning", "warn_implausible", "implausible_values", "BOUNDS"]
+__all__ = ["ImplausibleValueWarning", "warn_implausible", "implausible_values", "target_coverage", "BOUNDS"]
 
 
 class ImplausibleValueWarning(SeisframeWarning):
@@ -154,4 +159,37 @@ def implausible_values(campaign) -> list:
             if v > bound:
                 out.append(f"scale.{kind}[{i}] = {v:g} m/s^2 is above {bound:g} m/s^2 ({bound / 9.80665:.2g} g): "
                            f"given in gal (cm/s^2)? ({v:g} gal is {v / 100:g} m/s^2)")
+    return out
+
+
+def target_coverage(target, periods) -> list:
+    """The periods a target spectrum does not cover: one message for each kind of period.
+
+    Parameters
+    ----------
+    target : TargetSpectrum
+        The campaign's target (periods already times ``[scale] time``).
+    periods : dict of str to sequence of float
+        What the periods are (``"the scaling period"``) and their values, s, one a variant; NaN and
+        infinity are skipped.
+
+    Returns
+    -------
+    list of str
+        One line per kind with a period outside the target's, naming ``scale.target``, its file and
+        range, the variants and their periods, and the likely slip.
+    """
+    out = []
+    low, high = target.period[0], target.period[-1]
+    timed = f" (the file's times [scale] time = {target.time_factor:g})" if target.time_factor != 1.0 else ""
+    for what, values in periods.items():
+        missed = [(i, t) for i, t in enumerate(values) if math.isfinite(t) and not target.covers(t)]
+        if not missed:
+            continue
+        shown = ", ".join(f"{i}" for i, _ in missed[:6]) + (f" and {len(missed) - 6} more" if len(missed) > 6 else "")
+        span = f"{missed[0][1]:.4g} s" if len(missed) == 1 else \
+            f"{min(t for _, t in missed):.4g} to {max(t for _, t in missed):.4g} s"
+        out.append(f"scale.target: {target.file.name} covers {low:.4g} to {high:.4g} s{timed}, not {what} of "
+                   f"variant{'s' if len(missed) > 1 else ''} {shown} ({span}): it says nothing there; periods in ms, "
+                   "or a target for another time scale?")
     return out

@@ -138,16 +138,30 @@ class ProcessingSpec(_Table):
 
 
 class ScaleSpec(_Table):
-    """The scale axis: exactly one of factor, pga (m/s^2) or sa (m/s^2); time: time-axis factor."""
+    """The scale axis: exactly one of factor, pga (m/s^2) or sa (m/s^2); time: time-axis factor; target:
+    an optional target spectrum file (relative to the campaign file), target_units: its Sa column's units."""
 
     factor: list[float] | None = None
     pga: list[float] | None = None
     sa: list[float] | None = None
     period: float | None = Field(default=None, gt=0)
     time: float = Field(default=1.0, gt=0, allow_inf_nan=False)
+    target: str | None = None  # a CSV of period (s), sa: the target spectrum (seisframe.config._target)
+    target_units: str | None = None  # units of its sa column: m/s2 (default) | g | gal
+
+    @field_validator("target_units")
+    @classmethod
+    def _known_units(cls, units):
+        from ..records import UNITS
+
+        if units is not None and units.lower() not in UNITS:
+            raise ValueError(f"{units!r} is not one of: {', '.join(sorted(UNITS))}")
+        return units
 
     @model_validator(mode="after")
     def _one_kind(self):
+        if self.target_units is not None and self.target is None:
+            raise ValueError("target_units: says the units of a target spectrum; give target too")
         given = [k for k in ("factor", "pga", "sa") if getattr(self, k) is not None]
         if len(given) > 1:
             raise ValueError(f"give one of factor, pga, sa, not {' and '.join(given)}")

@@ -1,7 +1,7 @@
 """Plots of a result dataset: `seisframe plot RESULT KIND`.
 
 Kinds: ``history`` (a response history with the input beneath), ``ida`` (incremental dynamic analysis
-curves), ``spectrum`` (the records' stored spectra), ``shape`` (the deformed frame at one time),
+curves), ``spectrum`` (the spectra of the scaled inputs against the target), ``shape`` (the deformed frame at one time),
 ``modes`` (the mode shapes of a modal result). matplotlib is imported only when drawing, and only its
 ``Figure`` with the Agg canvas (no pyplot); every PNG is written atomically.
 """
@@ -13,7 +13,7 @@ from ._ida import PERCENTILES, IdaCurves, ida_curves, plot_ida, stopped_percenti
 from ._modes import MODE_FRACTION, modes_shown, plot_modes
 from ._result import QUANTITIES, Choice, open_result, run_label
 from ._shape import SHAPE_FRACTION, Shape, shape_data, plot_shape
-from ._spectrum import first_period, plot_spectrum
+from ._spectrum import SpectrumData, first_period, plot_spectrum, spectrum_data
 
 __all__ = [
     "KINDS", "PlotOptions", "default_output", "draw", "plot_result",
@@ -24,5 +24,5 @@ __all__ = [
     "MODE_FRACTION", "modes_shown", "plot_modes",
     "QUANTITIES", "Choice", "open_result", "run_label",
     "SHAPE_FRACTION", "Shape", "shape_data", "plot_shape",
-    "first_period", "plot_spectrum",
+    "SpectrumData", "first_period", "plot_spectrum", "spectrum_data",
 ]

@@ -1,5 +1,8 @@
-"""``seisframe plot RESULT spectrum``: the stored 5 %-damped spectrum of every record, median bold."""
+"""``seisframe plot RESULT spectrum``: the 5 %-damped spectra of the scaled inputs of one variant and
+scale, their median bold, against the target spectrum where the result has one, the scaling period marked."""
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -7,9 +10,18 @@ from .._errors import SeisframeError
 from ._figure import BOLD, THIN, new_figure
 from ._result import choose_run
 
-__all__ = ["first_period", "plot_spectrum"]
+__all__ = ["first_period", "SpectrumData", "spectrum_data", "plot_spectrum", "GID_MEDIAN", "GID_TARGET", "GID_PERIOD",
+           "GID_LEVEL", "record_gid"]
 
 LEGEND_LIMIT = 10
+
+GID_MEDIAN, GID_TARGET, GID_PERIOD, GID_LEVEL = "median", "target", "scaling period", "scale level"
+"""The ``gid`` of the drawn median, target, period mark and scale-level point (for scripts and tests)."""
+
+
+def record_gid(record) -> str:
+    """The ``gid`` of one record's drawn spectrum."""
+    return f"record {record}"
 
 
 def first_period(ds, variant):
@@ -31,8 +43,48 @@ def first_period(ds, variant):
     return float(1.0 / f[0]) if len(f) else None
 
 
+@dataclass(frozen=True)
+class SpectrumData:
+    """What the spectrum plot draws.
+
+    Attributes
+    ----------
+    period : ndarray (period,)
+        s, > 0 (T = 0 cannot be drawn on the log axis).
+    records : list of str
+    scaled : ndarray (record, period)
+        Spectra of the scaled inputs: the stored spectrum times |scale_factor| of the run, m/s^2.
+    median : ndarray (period,)
+        Their median over the records, m/s^2.
+    target_period, target : ndarray or None
+        The stored target spectrum, s and m/s^2 (None without one).
+    target_file : str
+    mark : float or None
+        The marked period, s: the Sa scaling period, or the first-mode period for other scale kinds.
+    mark_label : str
+    level : float or None
+        The scale's Sa(T) target, m/s^2, at `mark` (``[scale] sa`` only).
+    units : str
+    run : str
+        The variant and scale in words.
+    """
+
+    period: np.ndarray
+    records: list
+    scaled: np.ndarray
+    median: np.ndarray
+    target_period: np.ndarray | None
+    target: np.ndarray | None
+    target_file: str
+    mark: float | None
+    mark_label: str
+    level: float | None
+    units: str
+    run: str
+
+
 def _spectrum(ds):
-    """Periods (s, > 0), spectra (record, period) and their units."""
+    """Periods (s, > 0), the unscaled spectra (record, period) and their units."""
     if "spectrum" not in ds:
         raise SeisframeError("needs the records' spectrum; this result has none (no records)")
     spectrum = ds["spectrum"].transpose("record", "period")
@@ -40,25 +92,81 @@ def _spectrum(ds):
     return ds["period"].values[keep], spectrum.values[:, keep], spectrum.attrs.get("units", "m/s^2")
 
 
-def _draw(ax, ds, period, values):
-    """One thin line per record and their median bold."""
-    records = [str(r) for r in ds["record"].values]
-    for record, line in zip(records, values):
-        ax.plot(period, line, label=record if len(records) <= LEGEND_LIMIT else None, **THIN)
-    ax.plot(period, np.nanmedian(values, axis=0), label=f"median of {len(records)} records", **BOLD)
+def _mark(ds, index):
+    """The marked period (s), its label, and the Sa level of the scale at it (``sa`` only)."""
+    iv, iscale = index["variant"], index["scale"]
+    if "scale_period" in ds and ds["scale"].attrs.get("kind") == "sa":
+        t = float(ds["scale_period"].values[iv])
+        return t, f"T = {t:.3g} s, Sa scaling period", float(ds["scale"].values[iscale])
+    t1 = first_period(ds, iv)
+    return t1, (f"T1 = {t1:.3g} s, first mode" if t1 is not None else ""), None
 
 
-def plot_spectrum(ds, options, name):
-    """Draw the 5 %-damped pseudo-spectral acceleration of every (unscaled) record on a log period axis.
-
-    The first-mode period of the chosen variant is marked.
+def spectrum_data(ds, options):
+    """The spectra of the scaled inputs of the chosen variant and scale, their median, the target.
 
     Parameters
     ----------
     ds : xarray.Dataset
         A dynamic result with records.
     options : PlotOptions
-        Uses ``choice.variant`` (for the period mark).
+        Uses ``choice.variant`` and ``choice.scale`` (the first of each by default).
+
+    Returns
+    -------
+    SpectrumData
+    """
+    period, values, units = _spectrum(ds)
+    run = choose_run(ds, ["variant", "scale"], options.choice, what="the spectrum")
+    factor = np.abs(ds["scale_factor"].transpose("variant", "scale", "record").values[
+        run.index["variant"], run.index["scale"]])
+    scaled = values * factor[:, None]
+    mark, mark_label, level = _mark(ds, run.index)
+    target = "target_spectrum" in ds
+    return SpectrumData(
+        period=period, records=[str(r) for r in ds["record"].values], scaled=scaled,
+        median=np.nanmedian(scaled, axis=0), target_period=ds["target_period"].values if target else None,
+        target=ds["target_spectrum"].values if target else None,
+        target_file=ds["target_spectrum"].attrs.get("file", "") if target else "", mark=mark, mark_label=mark_label,
+        level=level, units=units, run=run.label)
+
+
+def _draw(ax, data):
+    """One thin line per record, their median bold, the target dashed."""
+    many = len(data.records) > LEGEND_LIMIT
+    for record, line in zip(data.records, data.scaled):
+        ax.plot(data.period, line, label=None if many else record, gid=record_gid(record), **THIN)
+    ax.plot(data.period, data.median, label=f"median of {len(data.records)} records", gid=GID_MEDIAN, **BOLD)
+    if data.target is not None:
+        ax.plot(data.target_period, data.target, color="tab:red", linestyle="--", linewidth=2.0, gid=GID_TARGET,
+                label=f"target ({data.target_file})" if data.target_file else "target")
+
+
+def _draw_mark(ax, data):
+    """The scaling (or first-mode) period, a labelled vertical line, and the scale's Sa level on it."""
+    if data.mark is None:
+        return
+    ax.axvline(data.mark, color="tab:blue", linestyle=":", linewidth=1.2, label=data.mark_label, gid=GID_PERIOD)
+    ax.annotate(data.mark_label, xy=(data.mark, 1.0), xycoords=("data", "axes fraction"), xytext=(3, -3),
+                textcoords="offset points", rotation=90, va="top", fontsize=7, color="tab:blue")
+    if data.level is not None:
+        ax.plot([data.mark], [data.level], marker="o", color="tab:blue", linestyle="none", gid=GID_LEVEL,
+                label=f"scale level Sa(T) = {data.level:g} {data.units}")
+
+
+def plot_spectrum(ds, options, name):
+    """Draw the 5 %-damped spectra of the scaled inputs of one variant and scale, on a log period axis.
+
+    Each record thin, their median bold, the target spectrum dashed where the result has one
+    (``[scale] target``), the scaling period (``scale_period``; the first-mode period for ``pga`` and
+    ``factor`` scales) a labelled vertical line, with the scale's Sa level on it.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dynamic result with records.
+    options : PlotOptions
+        Uses ``choice.variant`` and ``choice.scale``.
     name : str
         The result's file name, for the title.
 
@@ -66,19 +174,17 @@ def plot_spectrum(ds, options, name):
     -------
     matplotlib.figure.Figure
     """
-    period, values, units = _spectrum(ds)
-    run = choose_run(ds, ["variant"], options.choice, what="the spectrum")
+    data = spectrum_data(ds, options)
     fig = new_figure(options.size)
     ax = fig.subplots()
-    _draw(ax, ds, period, values)
-    t1 = first_period(ds, run.index["variant"])
-    if t1 is not None and period[0] <= t1 <= period[-1]:
-        ax.axvline(t1, color="tab:red", linestyle=":", linewidth=1.2, label=f"T1 = {t1:.3g} s")
+    _draw(ax, data)
+    _draw_mark(ax, data)
     ax.set_xscale("log")
     ax.set_xlabel("period T (s)")
-    ax.set_ylabel(f"pseudo-spectral acceleration Sa(T, 5 %) ({units})")
+    ax.set_ylabel(f"pseudo-spectral acceleration Sa(T, 5 %) ({data.units})")
     ax.grid(True, which="both", linewidth=0.3, alpha=0.5)
     ax.legend(fontsize=7, loc="upper right")
-    mark = f"\ndotted: the first-mode period T1 of {run.label}" if t1 is not None else ""
-    ax.set_title(f"{name}: 5 %-damped spectra of the {len(values)} unscaled records{mark}", fontsize=9, wrap=True)
+    against = " against the target" if data.target is not None else ""
+    ax.set_title(f"{name}: 5 %-damped spectra of the {len(data.records)} scaled inputs, {data.run}{against}",
+                 fontsize=9, wrap=True)
     return fig

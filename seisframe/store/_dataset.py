@@ -155,6 +155,22 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
         ds["scale_factor"] = (("variant", "scale", "record"), result.scale_factor, attributes("scale_factor"))
         ds.attrs["record_processing"] = result.processing
         ds = _intensity(ds, result)
+        ds = _target(ds, result)
+    return ds
+
+
+def _target(ds, result: DynamicResult):
+    """The scaling period of ``[scale] sa`` and the target spectrum of ``[scale] target``, where given."""
+    if result.scale_period is not None:
+        ds["scale_period"] = (("variant",), result.scale_period, attributes("scale_period"))
+    if result.target_spectrum is None:
+        return ds
+    ds = ds.assign_coords(target_period=("target_period", result.target_period, attributes("target_period")))
+    ds["target_spectrum"] = (("target_period",), result.target_spectrum,
+                             {**attributes("target_spectrum"), "file": result.target_file})
+    if result.target_at_scale_period is not None:
+        ds["target_at_scale_period"] = (("variant",), result.target_at_scale_period,
+                                        attributes("target_at_scale_period"))
     return ds
 
 

@@ -177,6 +177,14 @@ class DynamicResult:
         5 %-damped pseudo-spectral acceleration of the unscaled inputs, m/s^2.
     periods : ndarray (period,)
         s.
+    scale_period : ndarray (variant,) or None
+        The period of the Sa scaling, s (``[scale] sa`` only).
+    target_period, target_spectrum : ndarray (target_period,) or None
+        The target spectrum of ``[scale] target``: periods (s, times ``[scale] time``) and Sa, m/s^2.
+    target_file : str
+        The target's file name ("" without one).
+    target_at_scale_period : ndarray (variant,) or None
+        The target at the scaling period, m/s^2 (NaN outside the target).
     """
 
     frame: FrameInfo
@@ -207,6 +215,11 @@ class DynamicResult:
     applied_measures: dict = field(default_factory=dict)
     spectrum: np.ndarray | None = None
     periods: np.ndarray | None = None
+    scale_period: np.ndarray | None = None
+    target_period: np.ndarray | None = None
+    target_spectrum: np.ndarray | None = None
+    target_file: str = ""
+    target_at_scale_period: np.ndarray | None = None
 
     @property
     def n_variants(self) -> int:
