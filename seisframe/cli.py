@@ -131,7 +131,8 @@ def run(
 
 @app.command()
 def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")):
-    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies."""
+    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies,
+    and the target spectrum at each variant's scaling period."""
     from .campaign import prepare_variant, read_inputs, warn_target_coverage
     from .campaign._plan import target_heading, target_line
     from .config import load_campaign
@@ -229,7 +230,7 @@ def plot(
     axis: str = typer.Option("x", "--axis", help="history, ida: the component, x | y."),
     variant: Optional[int] = typer.Option(None, "--variant", help="The variant index (default 0)."),
     damping: Optional[float] = typer.Option(None, "--damping", help="The damping ratio, as in the result (default the first)."),
-    scale: Optional[float] = typer.Option(None, "--scale", help="history, shape: the scale's value, e.g. the target PGA (default the first)."),
+    scale: Optional[float] = typer.Option(None, "--scale", help="history, shape, spectrum: the scale's value, e.g. the target PGA (default the first)."),
     record: Optional[str] = typer.Option(None, "--record", help="history, shape: the record, a name or an index (default the first)."),
     all_records: bool = typer.Option(False, "--all-records", help="history: every record (thin) and their median."),
     time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),

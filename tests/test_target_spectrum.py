@@ -179,6 +179,8 @@ def test_plot_draws_the_target_and_the_scaled_spectra(results):
     np.testing.assert_allclose(lines[GID_MEDIAN].get_ydata(), np.median(scaled, axis=0), rtol=1e-15)
     np.testing.assert_array_equal(lines[GID_PERIOD].get_xdata(), [ds.scale_period.values[1]] * 2)
     assert lines[GID_LEVEL].get_ydata()[0] == 2.0  # the scale's Sa on the mark
+    multiple = 2.0 / (2.0 / ds.scale_period.values[1])  # the level over the target Sa = 2/T there
+    assert f"{multiple:.3g} x the target" in lines[GID_LEVEL].get_label()
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert any("Sa scaling period" in label for label in labels) and "target (target.csv)" in labels
 
@@ -221,6 +223,21 @@ def test_header_units_and_time_factor(tmp_path):
     np.testing.assert_array_equal(target.sa, np.array([0.5, 1.0, 0.25]) * G)
 
 
+def test_a_spreadsheet_csv_and_a_target_in_gal(tmp_path):
+    """A byte-order mark before the header is read; Sa in gal read as m/s^2 warns, naming the slip."""
+    (tmp_path / "target.csv").write_bytes("\ufeffperiod (s),sa (gal)\n0.1,250\n1.0,80\n".encode("utf-8"))
+    text = CAMPAIGN.replace("#TARGET", 'target = "target.csv"\ntarget_units = "gal"')
+    (tmp_path / "c.toml").write_text(text)
+    cf, words = _target_warnings(lambda: load_campaign(tmp_path / "c.toml"))
+    np.testing.assert_allclose(cf.target.sa, [2.5, 0.8], rtol=1e-15)
+    assert words == []
+    (tmp_path / "target.csv").write_text("period,sa\n0.1,250\n1.0,80\n")
+    (tmp_path / "c.toml").write_text(CAMPAIGN.replace("#TARGET", 'target = "target.csv"'))
+    _, words = _target_warnings(lambda: load_campaign(tmp_path / "c.toml"))
+    assert len(words) == 1 and words[0].startswith("scale.target: target.csv reaches Sa = 250 m/s^2") \
+        and 'target_units = "gal"' in words[0], words
+
+
 def test_the_shipped_design_spectrum_is_asce7_dmax():
     """data/spectra/asce7-dmax.csv against ASCE 7-16 §11.4.6 written out here: SDS = 1.0 g, SD1 = 0.6 g,
     TL = 8 s; the far-field IDA reads it (times its time factor 1/8)."""
@@ -250,6 +267,8 @@ BAD = {
     "empty": ("# nothing\n", "0 row(s)"),
     "three columns": ("period,sa\n0.1,1.0,3\n0.5,2.0\n", "3 columns"),
     "other header": ("T,Sa\n0.1,1.0\n0.5,2.0\n", "neither a header"),
+    "header in g": ("period (s),sa (g)\n0.1,1.0\n0.5,2.0\n", "set target_units = \"g\""),
+    "header in ms": ("period (ms),sa\n100,1.0\n500,2.0\n", "periods in 'ms'"),
 }
 
 

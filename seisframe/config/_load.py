@@ -10,7 +10,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from .._errors import SeisframeError
-from ._plausible import implausible_values, warn_implausible
+from ._plausible import implausible_target, implausible_values, warn_implausible
 from ._schema import Campaign
 from ._target import TARGET_KEY, TargetSpectrum, read_target
 
@@ -171,5 +171,7 @@ def load_campaign(path) -> CampaignFile:
             if message not in seen:
                 seen.add(message)
                 warn_implausible(message, path)
+    for message in implausible_target(target) if target is not None else []:
+        warn_implausible(message, path)
     return CampaignFile(path=path.resolve(), text=text, campaign=campaign, variant_keys=keys,
                         variant_values=values, variants=variants, target=target)

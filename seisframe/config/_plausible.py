@@ -30,6 +30,7 @@ record PGA (file units)    0.01 .. 30 m/s^2       no horizontal record has excee
                                                   x981, m/s^2 read as g x9.8, g read as gal /981
 record step                <= 0.1 s               accelerographs sample at 50-200 Hz: a time column
                                                   in ms?
+``scale.target`` Sa        <= 100 m/s^2 (10 g)    as ``scale.sa``: a target in gal read as m/s^2?
 ``scale.target`` periods   cover the scaling      a target that stops short of the period the scale
                            period and T1          levels are read at says nothing there: periods
                                                   in ms, or a prototype's target given at model
@@ -37,9 +38,10 @@ record step                <= 0.1 s               accelerographs sample at 50-20
 =========================  =====================  ==================================================
 
 The record checks are made where the record is read (`seisframe.records.read_record`, bounds
-`PLAUSIBLE_PGA` and `PLAUSIBLE_MAX_STEP` there), the target's where the variants' periods are known
-(`target_coverage`, called by ``seisframe run`` and ``check``), the others when a campaign file is
-loaded (`load_campaign`), once per value over the variants.
+`PLAUSIBLE_PGA` and `PLAUSIBLE_MAX_STEP` there), the target's periods where the variants' periods
+are known (`target_coverage`, called by ``seisframe run`` and ``check``), the others (the target's Sa
+too, `implausible_target`) when a campaign file is loaded (`load_campaign`), once per value over the
+variants.
 """
 from __future__ import annotations
 
@@ -50,7 +52,8 @@ import numpy as np
 
 from .._errors import SeisframeWarning
 
-__all__ = ["ImplausibleValueWarning", "warn_implausible", "implausible_values", "target_coverage", "BOUNDS"]
+__all__ = ["ImplausibleValueWarning", "warn_implausible", "implausible_values", "target_coverage", "implausible_target",
+           "BOUNDS"]
 
 
 class ImplausibleValueWarning(SeisframeWarning):
@@ -160,6 +163,24 @@ def implausible_values(campaign) -> list:
                 out.append(f"scale.{kind}[{i}] = {v:g} m/s^2 is above {bound:g} m/s^2 ({bound / 9.80665:.2g} g): "
                            f"given in gal (cm/s^2)? ({v:g} gal is {v / 100:g} m/s^2)")
     return out
+
+
+def implausible_target(target) -> list:
+    """A target spectrum whose Sa exceeds what a design spectrum has: a message, or none.
+
+    Parameters
+    ----------
+    target : TargetSpectrum
+
+    Returns
+    -------
+    list of str
+    """
+    peak, bound = float(target.sa.max()), BOUNDS["sa_target"]
+    if peak <= bound:
+        return []
+    return [f"scale.target: {target.file.name} reaches Sa = {peak:.4g} m/s^2, above {bound:g} m/s^2 "
+            f"({bound / 9.80665:.2g} g): its Sa column in gal (cm/s^2)? (set target_units = \"gal\")"]
 
 
 def target_coverage(target, periods) -> list:

@@ -2,9 +2,9 @@
 
 The file: one row a period, two columns, comma separated (blanks, tabs or semicolons also do where
 there is no comma); ``#`` starts a comment; blank lines are skipped. The first row may be a header
-naming the columns ``period`` and ``sa`` (anything after the name, such as ``period (s)``, is
-allowed); a file without a header is two numeric columns. Periods are positive and increasing, Sa
-positive, at least two rows. ``[scale] target_units`` says the units of the Sa column (default
+naming the columns ``period`` and ``sa``; units in parentheses may follow each name (``period (s)``,
+``sa (g)``) and must then agree with s and ``target_units``. A file without a header is two numeric
+columns. Periods are positive and increasing, Sa positive, at least two rows. ``[scale] target_units`` says the units of the Sa column (default
 ``m/s2``; also ``g`` and ``gal``, as for records).
 
 The target describes the ground motions of the record files; ``[scale] time`` applies to it as it
@@ -92,14 +92,29 @@ def _number(token: str, where: str) -> float:
     return value
 
 
-def _header(fields: list, line: str, where: str) -> None:
-    """Accept a header row naming the columns period and sa (units may follow each name), or refuse it."""
+def _header_units(name: str) -> str | None:
+    """The units a header name gives in parentheses or brackets (``sa (g)``), lower case; None without."""
+    found = re.search(r"[(\[]\s*([^)\]]*?)\s*[)\]]", name)
+    return found.group(1).lower() if found else None
+
+
+def _header(fields: list, line: str, where: str, units: str) -> None:
+    """Accept a header row naming the columns period and sa (units may follow each name, and must then
+    be s and the target's units), or refuse it."""
+    from ..records import UNITS
+
     names = [f.lower() for f in fields]
     if len(names) != 2 or not names[0].startswith("period") or not names[1].startswith("sa"):
         raise SeisframeError(f"{where}: {line!r} is neither a header naming the columns period,sa nor two numbers")
+    period_units, sa_units = _header_units(names[0]), _header_units(names[1])
+    if period_units not in (None, "s", "sec"):
+        raise SeisframeError(f"{where}: the header gives periods in {period_units!r}; give them in s")
+    if sa_units in UNITS and UNITS[sa_units] != UNITS[units.lower()]:
+        raise SeisframeError(f"{where}: the header gives sa in {sa_units!r} but target_units is {units!r}: set "
+                             f"target_units = \"{sa_units}\" in [scale]")
 
 
-def _rows(text: str, where: str) -> list:
+def _rows(text: str, where: str, units: str) -> list:
     """The numeric rows of the file, (line number, period, sa), the header and comments left out."""
     rows, first = [], True
     for number, raw in enumerate(text.splitlines(), start=1):
@@ -109,7 +124,7 @@ def _rows(text: str, where: str) -> list:
         fields, at = _fields(line), f"{where}, line {number}"
         if first and not _is_number(fields[0]):
             first = False
-            _header(fields, line, at)
+            _header(fields, line, at, units)
             continue
         first = False
         if len(fields) != 2:
@@ -163,7 +178,7 @@ def parse_target(text: str, file, units: str = "m/s2", time_factor: float = 1.0,
     """
     from ..records import UNITS
 
-    rows = _rows(text, where)
+    rows = _rows(text, where, units)
     _check(rows, where, units)
     values = np.array([(p, s) for _, p, s in rows], dtype=float)
     return TargetSpectrum(file=Path(file), period=values[:, 0] * time_factor, sa=values[:, 1] * UNITS[units.lower()],
@@ -199,7 +214,7 @@ def read_target(path, units: str = "m/s2", time_factor: float = 1.0, source="cam
     if not path.is_file():
         raise SeisframeError(f"{where}: no such file")
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a spreadsheet's CSV may open with a byte-order mark
     except (OSError, UnicodeDecodeError) as error:
         reason = error.strerror if isinstance(error, OSError) else "not a text file (UTF-8)"
         raise SeisframeError(f"{where}: cannot read the target spectrum ({reason})") from None

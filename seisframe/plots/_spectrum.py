@@ -64,6 +64,8 @@ class SpectrumData:
     mark_label : str
     level : float or None
         The scale's Sa(T) target, m/s^2, at `mark` (``[scale] sa`` only).
+    multiple : float or None
+        `level` as a multiple of the target spectrum at `mark` (None without both).
     units : str
     run : str
         The variant and scale in words.
@@ -79,6 +81,7 @@ class SpectrumData:
     mark: float | None
     mark_label: str
     level: float | None
+    multiple: float | None
     units: str
     run: str
 
@@ -123,12 +126,14 @@ def spectrum_data(ds, options):
     scaled = values * factor[:, None]
     mark, mark_label, level = _mark(ds, run.index)
     target = "target_spectrum" in ds
+    at = float(ds["target_at_scale_period"].values[run.index["variant"]]) if "target_at_scale_period" in ds else np.nan
+    multiple = level / at if level is not None and np.isfinite(at) else None
     return SpectrumData(
         period=period, records=[str(r) for r in ds["record"].values], scaled=scaled,
         median=np.nanmedian(scaled, axis=0), target_period=ds["target_period"].values if target else None,
         target=ds["target_spectrum"].values if target else None,
         target_file=ds["target_spectrum"].attrs.get("file", "") if target else "", mark=mark, mark_label=mark_label,
-        level=level, units=units, run=run.label)
+        level=level, multiple=multiple, units=units, run=run.label)
 
 
 def _draw(ax, data):
@@ -147,15 +152,16 @@ def _draw_mark(ax, data):
     if data.mark is None:
         return
     ax.axvline(data.mark, color="tab:blue", linestyle=":", linewidth=1.2, label=data.mark_label, gid=GID_PERIOD)
-    ax.annotate(data.mark_label, xy=(data.mark, 1.0), xycoords=("data", "axes fraction"), xytext=(3, -3),
-                textcoords="offset points", rotation=90, va="top", fontsize=7, color="tab:blue")
+    ax.annotate(data.mark_label, xy=(data.mark, 0.0), xycoords=("data", "axes fraction"), xytext=(3, 4),
+                textcoords="offset points", rotation=90, va="bottom", fontsize=7, color="tab:blue")
     if data.level is not None:
         ax.plot([data.mark], [data.level], marker="o", color="tab:blue", linestyle="none", gid=GID_LEVEL,
-                label=f"scale level Sa(T) = {data.level:g} {data.units}")
+                label=f"scale level Sa(T) = {data.level:g} {data.units}"
+                      + (f", {data.multiple:.3g} x the target" if data.multiple is not None else ""))
 
 
 def plot_spectrum(ds, options, name):
-    """Draw the 5 %-damped spectra of the scaled inputs of one variant and scale, on a log period axis.
+    """Draw the 5 %-damped spectra of the scaled inputs of one variant and scale, log-log.
 
     Each record thin, their median bold, the target spectrum dashed where the result has one
     (``[scale] target``), the scaling period (``scale_period``; the first-mode period for ``pga`` and
@@ -180,6 +186,7 @@ def plot_spectrum(ds, options, name):
     _draw(ax, data)
     _draw_mark(ax, data)
     ax.set_xscale("log")
+    ax.set_yscale("log")  # log-log: the ordinates near the target and at long periods stay readable
     ax.set_xlabel("period T (s)")
     ax.set_ylabel(f"pseudo-spectral acceleration Sa(T, 5 %) ({data.units})")
     ax.grid(True, which="both", linewidth=0.3, alpha=0.5)
