@@ -131,8 +131,10 @@ def run(
 
 @app.command()
 def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")):
-    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies."""
-    from .campaign import prepare_variant, read_inputs
+    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies,
+    and the target spectrum at each variant's scaling period."""
+    from .campaign import prepare_variant, read_inputs, warn_target_coverage
+    from .campaign._plan import target_heading, target_line
     from .config import load_campaign
     from .records import pga
     from .solvers import critical_step
@@ -147,8 +149,13 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
         for record in records:
             typer.echo(f"record {record.name}: {record.npts} points of {record.dt:g} s, PGA {pga(record):.4g} m/s^2"
                        f" ({record.metadata.get('event', '')})")
-        if cf.campaign.analysis.type == "dynamic":
+        dynamic = cf.campaign.analysis.type == "dynamic"
+        if dynamic:
             typer.echo(_run_plan(cf, records))
+        targeted = dynamic and records and cf.target is not None
+        if targeted:
+            typer.echo(target_heading(cf))
+        prepared = []
         for i, cv in enumerate(cf.variants):
             v = prepare_variant(cv)
             m = v.model
@@ -163,6 +170,11 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
             typer.echo(_modal_table(v, cv.analysis.modes))
             dt_cr = critical_step(m, cv.analysis.formulation, v.initial)
             typer.echo(f"  critical central-difference step (undamped): {dt_cr:.3g} s")
+            if targeted:
+                typer.echo(target_line(cf, v, i))
+            prepared.append(v)
+        if targeted:
+            warn_target_coverage(cf, prepared)
     except SeisframeError as error:
         _fail(error)
 
@@ -238,7 +250,7 @@ def plot(
     axis: str = typer.Option("x", "--axis", help="history, ida: the component, x | y."),
     variant: Optional[int] = typer.Option(None, "--variant", help="The variant index (default 0)."),
     damping: Optional[float] = typer.Option(None, "--damping", help="The damping ratio, as in the result (default the first)."),
-    scale: Optional[float] = typer.Option(None, "--scale", help="history, shape: the scale's value, e.g. the target PGA (default the first)."),
+    scale: Optional[float] = typer.Option(None, "--scale", help="history, shape, spectrum: the scale's value, e.g. the target PGA (default the first)."),
     record: Optional[str] = typer.Option(None, "--record", help="history, shape: the record, a name or an index (default the first)."),
     all_records: bool = typer.Option(False, "--all-records", help="history: every record (thin) and their median."),
     time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),
