@@ -210,7 +210,7 @@ def summary(result: Path = typer.Argument(..., help="A result file written by se
 @app.command()
 def plot(
     result: Path = typer.Argument(..., help="A result file written by seisframe run."),
-    kind: str = typer.Argument(..., help="history | ida | spectrum | shape | modes."),
+    kind: str = typer.Argument(..., help="history | ida | fragility | spectrum | shape | modes."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="The figure, .png, .svg or .pdf by its name (default: <result stem>-<kind>.png beside it)."),
     quantity: str = typer.Option("displacement", "--quantity", help="history, ida: displacement | velocity | acceleration | reaction."),
     node: Optional[str] = typer.Option(None, "--node", help="history, ida: the node (default: the largest peak)."),
@@ -224,16 +224,19 @@ def plot(
     time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),
     magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes: the drawing factor (default: the largest displacement at 10 % of the frame, modes 15 %)."),
     count: int = typer.Option(4, "--count", help="modes: how many modes."),
+    measure: str = typer.Option("auto", "--measure", help="ida, fragility: the intensity measure, auto (the scale's kind) | pga | pgv | pgd | arias_intensity | cav | sa | sa_t1."),
+    limit: Optional[float] = typer.Option(None, "--limit", help="fragility: the limit of the peak response, in its units."),
+    method: str = typer.Option("stripes", "--method", help="fragility: stripes (binomial counts per level) | ida (each record's capacity)."),
     size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
 ):
-    """Plot a result: a response history, IDA curves, the records' spectra, the deformed shape or the mode shapes."""
+    """Plot a result: a response history, IDA curves, a fragility curve, the records' spectra, the deformed shape or the mode shapes."""
     from .plots import Choice, PlotOptions, parse_size, plot_result
 
     try:
         options = PlotOptions(
             quantity=quantity, node=node, support=support, axis=axis, all_records=all_records, time=time,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
-            count=count, size=parse_size(size))
+            count=count, size=parse_size(size), measure=measure, limit=limit, method=method)
         written = plot_result(result, kind, output, options)
     except SeisframeError as error:
         _fail(error)

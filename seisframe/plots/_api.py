@@ -6,6 +6,7 @@ from pathlib import Path
 
 from .._errors import SeisframeError
 from ._figure import DEFAULT_SIZE, save_figure, tidy
+from ._fragility import plot_fragility
 from ._history import plot_history
 from ._ida import plot_ida
 from ._modes import plot_modes
@@ -18,6 +19,7 @@ __all__ = ["KINDS", "PlotOptions", "default_output", "draw", "plot_result"]
 KINDS = {
     "history": plot_history,
     "ida": plot_ida,
+    "fragility": plot_fragility,
     "spectrum": plot_spectrum,
     "shape": plot_shape,
     "modes": plot_modes,
@@ -49,6 +51,12 @@ class PlotOptions:
         modes: how many modes.
     size : tuple of int
         Width and height of the PNG, pixels.
+    measure : str
+        ida, fragility: the intensity measure (`seisframe.analysis.intensity_measure`), default ``auto``.
+    limit : float or None
+        fragility: the limit of the peak response, in its units.
+    method : str
+        fragility: ``stripes`` (binomial counts per level) or ``ida`` (each record's capacity).
     """
 
     quantity: str = "displacement"
@@ -61,6 +69,9 @@ class PlotOptions:
     magnify: float | None = None
     count: int = 4
     size: tuple = DEFAULT_SIZE
+    measure: str = "auto"
+    limit: float | None = None
+    method: str = "stripes"
 
 
 def _check_kind(kind):

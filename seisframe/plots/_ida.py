@@ -1,21 +1,28 @@
-"""``seisframe plot RESULT ida``: incremental dynamic analysis curves, scale against peak response."""
+"""``seisframe plot RESULT ida``: incremental dynamic analysis curves, intensity measure against peak
+response (the curves and their fractiles come from `seisframe.analysis`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
+from .. import analysis
 from .._errors import SeisframeError
+from ..analysis import FRACTILES as PERCENTILES
+from ..analysis import stopped_percentile
 from ..vocabulary import OK
 from ._figure import BOLD, THIN, new_figure
-from ._result import choose_axis, choose_location, choose_run, history_variable, scale_label
+from ._result import choose_axis, choose_location, choose_run, scale_label
 
-__all__ = ["PERCENTILES", "IdaCurves", "ida_curves", "stopped_percentile", "plot_ida"]
-
-PERCENTILES = (16, 50, 84)
-"""The percentiles over the records drawn in bold, %."""
+__all__ = ["PERCENTILES", "IdaCurves", "ida_curves", "stopped_percentile", "plot_ida", "curve_selection",
+           "measure_label"]
 
 LEGEND_LIMIT = 10
+
+SHORT_NAMES = {"pga": "PGA", "pgv": "PGV", "pgd": "PGD", "arias_intensity": "Arias intensity",
+               "significant_duration": "significant duration D5-95", "cav": "CAV",
+               "sa_t1": "Sa(T1, 5 %) from the stored spectrum"}
+"""Axis labels of the intensity measures."""
 
 
 @dataclass(frozen=True)
@@ -26,6 +33,10 @@ class IdaCurves:
     ----------
     scale : ndarray
         (scale,): the scale values, ascending, in the units of `scale_label`.
+    im : ndarray
+        (scale, record): the intensity measure of each run, in the units of `im_label`.
+    level_im : ndarray
+        (scale,): the median over the records of `im` at each level (where the percentiles are drawn).
     peak : ndarray
         (scale, record): peak response on each record's curve, in `units`; NaN from the record's first
         run that is not ``ok`` (the curve stops at the run before).
@@ -37,10 +48,12 @@ class IdaCurves:
         Percent -> (scale,) percentile over the records of the peak response, a stopped record counting
         as an infinite response (so inf where more than that share of the records have stopped).
     records : list of str
-    quantity, units, axis, where, run, scale_label : str
+    quantity, units, axis, where, run, scale_label, im_label : str
     """
 
     scale: np.ndarray
+    im: np.ndarray
+    level_im: np.ndarray
     peak: np.ndarray
     last_ok: np.ndarray
     stopped: np.ndarray
@@ -52,41 +65,58 @@ class IdaCurves:
     where: str
     run: str
     scale_label: str
+    im_label: str
 
 
-def stopped_percentile(values, q):
-    """Percentile over the last axis (linear interpolation, as ``numpy.percentile``), with inf allowed.
+def measure_label(ds, name, units):
+    """An axis label of an intensity measure: its short name and units.
 
     Parameters
     ----------
-    values : ndarray
-        (..., n); ``inf`` for a stopped record.
-    q : float
-        Percent.
+    ds : xarray.Dataset
+        The result (for the period a Sa-scaled one was scaled at).
+    name, units : str
+        The measure (`seisframe.analysis.MEASURE_NAMES`, not ``auto``) and its units.
+    """
+    if name == "sa":
+        period = analysis.scaling_period(ds)
+        return f"target Sa({f'{period:g} s' if period is not None else 'T1'}, 5 %) ({units})"
+    return f"{SHORT_NAMES.get(name, name)} ({units})"
+
+
+def curve_selection(ds, options, what):
+    """The arguments of `seisframe.analysis` for the curves a plot draws: one variant and damping (the
+    first by default), the quantity, its axis and location (default: where the peak of the ok runs is
+    largest), the measure.
 
     Returns
     -------
-    ndarray
-        (...,): inf where the percentile falls on or next to an infinite value.
+    arguments : dict
+        For `seisframe.analysis.ida_curves` and `fragility`.
+    run : Run
+        The variant and damping, for the title.
+    where : str
+        The location in words.
     """
-    s = np.sort(values, axis=-1)
-    position = q / 100.0 * (s.shape[-1] - 1)
-    lo, hi = int(np.floor(position)), int(np.ceil(position))
-    a, b = s[..., lo], s[..., hi]
-    with np.errstate(invalid="ignore"):
-        between = np.where(np.isinf(b), np.inf, a + (position - lo) * (b - a))
-    return np.where(lo == hi, a, between)
-
-
-def _peaks(ds, options):
-    """The history and the peak (scale, record, ...) of the quantity; refuses a result without records."""
     if "record" not in ds.dims or "scale" not in ds.dims:
         raise SeisframeError("needs records and a scale axis; this result has none")
     if options.choice.scale is not None or options.choice.record is not None:
-        raise SeisframeError("--scale, --record: ida draws every scale and record")
-    variable = history_variable(ds, options.quantity)
-    name = f"peak_{options.quantity}"
-    return variable, (ds[name] if name in ds else np.abs(variable).max("time"))
+        raise SeisframeError(f"--scale, --record: {what} draws every scale and record")
+    peaks = analysis.peak_variable(ds, options.quantity)
+    run = choose_run(ds, [d for d in peaks.dims if d in ("variant", "damping")], options.choice, what=what)
+    arguments = dict(quantity=str(peaks.name), measure=options.measure,
+                     variant=int(run.index["variant"]), damping=float(ds["damping"].values[run.index["damping"]]))
+    sub = peaks.isel(run.index)
+    if "axis" in peaks.dims:
+        arguments["axis"] = choose_axis(ds, options.axis)
+        sub = sub.sel(axis=arguments["axis"])
+    where = ""
+    if "node" in sub.dims or "support" in sub.dims:
+        status = ds["status"].isel(run.index).astype(str)
+        dim, name, chosen = choose_location(sub, options.node, options.support, peaks=sub.where(status == OK))
+        arguments[dim] = name
+        where = f"{dim} {name}" + ("" if chosen else f" (largest peak {options.axis})")
+    return arguments, run, where
 
 
 def ida_curves(ds, options):
@@ -97,52 +127,47 @@ def ida_curves(ds, options):
     ds : xarray.Dataset
         A dynamic result with records.
     options : PlotOptions
-        Uses ``quantity``, ``node`` or ``support``, ``axis`` and ``choice`` (variant, damping).
+        Uses ``quantity``, ``node`` or ``support``, ``axis``, ``measure`` and ``choice`` (variant, damping).
 
     Returns
     -------
     IdaCurves
     """
-    variable, peaks = _peaks(ds, options)
-    run = choose_run(ds, [d for d in peaks.dims if d in ("variant", "damping")], options.choice, what="ida")
-    axis = choose_axis(ds, options.axis)
-    status = ds["status"].isel(run.index).astype(str)
-    sub = peaks.isel(run.index).sel(axis=axis)
-    dim, where, chosen = choose_location(sub, options.node, options.support, peaks=sub.where(status == OK))
-    scale = ds["scale"].values.astype(float)
-    order = np.argsort(scale, kind="stable")
-    values = sub.sel({dim: where}).transpose("scale", "record").values[order]
-    on_curve = np.cumprod(status.transpose("scale", "record").values[order] == OK, axis=0).astype(bool)
-    infinite = np.where(on_curve, values, np.inf)
+    arguments, run, where = curve_selection(ds, options, "ida")
+    curves = analysis.ida_curves(ds, **arguments)
+    fractiles = analysis.ida_fractiles(curves)
+    c = curves.transpose("scale", "record")
     return IdaCurves(
-        scale=scale[order], peak=np.where(on_curve, values, np.nan), last_ok=on_curve.sum(axis=0) - 1,
-        stopped=~on_curve[-1], percentiles={q: stopped_percentile(infinite, q) for q in PERCENTILES},
-        records=[str(r) for r in ds["record"].values], quantity=options.quantity,
-        units=variable.attrs.get("units", ""), axis=axis,
-        where=f"{dim} {where}" + ("" if chosen else f" (largest peak {axis})"), run=run.label,
-        scale_label=scale_label(ds))
+        scale=c["scale"].values.astype(float), im=c["im"].values, level_im=fractiles["im"].values,
+        peak=c["response"].values, last_ok=c["last_ok"].values, stopped=c["stopped"].values,
+        percentiles={q: fractiles["response"].sel(fractile=q).values for q in PERCENTILES},
+        records=[str(r) for r in c["record"].values], quantity=arguments["quantity"].removeprefix("peak_"),
+        units=c["peak"].attrs.get("units", ""), axis=arguments.get("axis", ""), where=where or c.attrs["location"],
+        run=run.label, scale_label=scale_label(ds), im_label=measure_label(ds, c.attrs["measure"], c["im"].attrs.get("units", "")))
 
 
 def _draw_records(ax, c):
     """One thin curve per record, and an x at the last ok point of each curve that stops."""
     named = len(c.records) <= LEGEND_LIMIT
     for r, record in enumerate(c.records):
-        ax.plot(c.peak[:, r], c.scale, marker="o", markersize=2.5, label=record if named else None, **THIN)
+        ax.plot(c.peak[:, r], c.im[:, r], marker="o", markersize=2.5, label=record if named else None, **THIN)
     ends = np.flatnonzero(c.stopped & (c.last_ok >= 0))
     if len(ends):
-        ax.plot(c.peak[c.last_ok[ends], ends], c.scale[c.last_ok[ends]], "x", color="tab:red", markersize=9,
+        ax.plot(c.peak[c.last_ok[ends], ends], c.im[c.last_ok[ends], ends], "x", color="tab:red", markersize=9,
                 markeredgewidth=2, linestyle="none", label="last ok run (the next is not ok)", zorder=4)
 
 
 def _draw_percentiles(ax, c):
-    """The median (solid) and the outer percentiles (dashed), bold, where finite."""
+    """The median (solid) and the outer percentiles (dashed), bold, where finite, at each level's IM."""
     outer = [q for q in c.percentiles if q != 50]
+    common = np.allclose(c.im, c.level_im[:, None], rtol=1e-9, atol=0.0)
+    at = "" if common else " (at each level's median IM)"
     for q, values in c.percentiles.items():
         shown = np.where(np.isfinite(values), values, np.nan)
         style = dict(BOLD, marker="o", markersize=3)
         style.update({} if q == 50 else dict(linestyle="--", linewidth=1.4))
-        label = "median" if q == 50 else (" / ".join(f"{p}" for p in outer) + " %" if q == outer[0] else None)
-        ax.plot(shown, c.scale, label=label, **style)
+        label = "median" + at if q == 50 else (" / ".join(f"{p}" for p in outer) + " %" if q == outer[0] else None)
+        ax.plot(shown, c.level_im, label=label, **style)
 
 
 def _title(name, c):
@@ -151,11 +176,13 @@ def _title(name, c):
     never = int((c.last_ok < 0).sum())
     note = f"; {stopped} curve(s) stop at a run not ok" if stopped else ""
     note += f" ({never} at the lowest scale, not drawn)" if never else ""
-    return f"{name}: IDA, {len(c.records)} records, peak {c.quantity} ({c.axis}) at {c.where}\n{c.run}{note}"
+    axis = f" ({c.axis})" if c.axis else ""
+    return f"{name}: IDA, {len(c.records)} records, peak {c.quantity}{axis} at {c.where}\n{c.run}{note}"
 
 
 def plot_ida(ds, options, name):
-    """Draw the IDA curves: scale (y) against peak response (x), one thin line per record, percentiles bold.
+    """Draw the IDA curves: intensity measure (y) against peak response (x), one thin line per record,
+    percentiles bold.
 
     Parameters
     ----------
@@ -174,8 +201,8 @@ def plot_ida(ds, options, name):
     ax = fig.subplots()
     _draw_records(ax, c)
     _draw_percentiles(ax, c)
-    ax.set_xlabel(f"peak {c.quantity}, {c.axis} ({c.units})")
-    ax.set_ylabel(c.scale_label)
+    ax.set_xlabel(f"peak {c.quantity}" + (f", {c.axis}" if c.axis else "") + f" ({c.units})")
+    ax.set_ylabel(c.im_label)
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
     ax.grid(True, linewidth=0.3, alpha=0.5)

@@ -1,0 +1,19 @@
+"""Analyses of a result dataset for notebooks and reports: intensity measures, IDA curves and their
+fractiles, lognormal fragility functions, tables of peaks. Each takes the dataset as
+``xarray.open_dataset`` gives it and returns xarray or pandas objects (the plots only draw them).
+
+scipy is imported only when a fragility is fitted or evaluated.
+"""
+from ._fragility import METHODS, Fragility, capacities, fit_capacities, fit_stripes, fragility
+from ._ida import FRACTILES, ida_curves, ida_fractiles, stopped_percentile
+from ._measure import AUTO_MEASURE, MEASURE_NAMES, first_flexible_period, intensity_measure, scaling_period
+from ._select import at_location, peak_variable, select_runs
+from ._table import peak_table
+
+__all__ = [
+    "METHODS", "Fragility", "capacities", "fit_capacities", "fit_stripes", "fragility",
+    "FRACTILES", "ida_curves", "ida_fractiles", "stopped_percentile",
+    "AUTO_MEASURE", "MEASURE_NAMES", "first_flexible_period", "intensity_measure", "scaling_period",
+    "at_location", "peak_variable", "select_runs",
+    "peak_table",
+]
