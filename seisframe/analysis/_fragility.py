@@ -134,11 +134,11 @@ def fit_stripes(im, exceeded):
     """
     im, exceeded = np.asarray(im, dtype=float).ravel(), np.asarray(exceeded, dtype=bool).ravel()
     if not exceeded.any() or exceeded.all():
-        raise SeisframeError(f"fragility: {'every' if exceeded.all() else 'no'} run exceeds the limit: nothing "
+        raise SeisframeError(f"{'every' if exceeded.all() else 'no'} run exceeds the limit: nothing "
                              "to fit (choose a limit the runs reach at some levels only)")
     if im[~exceeded].max() < im[exceeded].min():
         raise SeisframeError(
-            f"fragility: every run above IM {im[~exceeded].max():.4g} exceeds the limit and none below "
+            f"every run above IM {im[~exceeded].max():.4g} exceeds the limit and none below "
             f"{im[exceeded].min():.4g}: the dispersion cannot be estimated (add levels between, or use the ida method)")
     log_im = np.log(im)
     start = (0.5 * (log_im[exceeded].min() + log_im[~exceeded].max()), np.log(0.4))
@@ -175,7 +175,7 @@ def fit_capacities(capacity, censored_at=()):
     log_capacity = np.log(np.asarray(capacity, dtype=float).ravel())
     log_censored = np.log(np.asarray(censored_at, dtype=float).ravel())
     if log_capacity.size < 2:
-        raise SeisframeError(f"fragility: {log_capacity.size} record(s) exceed the limit; the ida method needs 2 "
+        raise SeisframeError(f"{log_capacity.size} record(s) exceed the limit; the ida method needs 2 "
                              "or more (choose a lower limit, higher scales, or the stripes method)")
     mean, std = log_capacity.mean(), log_capacity.std(ddof=1)
     if not log_censored.size:
@@ -229,7 +229,7 @@ def _single_curve_set(curves, variant, damping):
     for dim, given in (("variant", variant), ("damping", damping)):
         if dim in curves.dims:
             if curves.sizes[dim] != 1:
-                raise SeisframeError(f"fragility: give {dim}= (the result has {dim} {names(curves[dim].values)})")
+                raise SeisframeError(f"give {dim}= (the result has {dim} {names(curves[dim].values)})")
             curves = curves.isel({dim: 0})
     return curves
 
@@ -274,9 +274,9 @@ def fragility(source, limit, quantity="peak_displacement", *, method="stripes", 
         cannot be fitted.
     """
     if method not in METHODS:
-        raise SeisframeError(f"fragility: method '{method}' is unknown (one of {', '.join(METHODS)})")
+        raise SeisframeError(f"method '{method}' is unknown (one of {', '.join(METHODS)})")
     if not (np.isfinite(limit) and limit > 0.0):
-        raise SeisframeError(f"fragility: limit {limit!r} is not a positive number")
+        raise SeisframeError(f"limit {limit!r} is not a positive number")
     curves = source if "on_curve" in source else ida_curves(
         source, quantity, node=node, support=support, axis=axis, variant=variant, damping=damping, measure=measure,
         select=select)

@@ -30,7 +30,7 @@ def peak_table(ds, quantity="peak_displacement", *, node=None, support=None, axi
     """
     curves = ida_curves(ds, quantity, node=node, support=support, axis=axis, variant=variant, damping=damping,
                         measure=measure, select=select)
-    im, peak = curves["im"], curves["peak"]
+    im, peak = curves["im"].rename(curves.attrs["measure"]), curves["peak"].rename(curves.attrs["quantity"])
     columns = {im.name: im, peak.name: peak, "status": curves["status"]}
     if "stop_reason" in ds:
         reason = ds["stop_reason"].astype(str)
