@@ -1,8 +1,9 @@
 """Plots of a result dataset: `seisframe plot RESULT KIND`.
 
 Kinds: ``history`` (a response history with the input beneath), ``ida`` (incremental dynamic analysis
-curves, against the intensity measure), ``fragility`` (a fitted lognormal fragility), ``spectrum`` (the records' stored spectra), ``shape`` (the deformed frame at one time),
-``modes`` (the mode shapes of a modal result). matplotlib is imported only when drawing, and only its
+curves, against the intensity measure), ``fragility`` (a fitted lognormal fragility), ``spectrum`` (the
+records' stored spectra), ``shape`` (the deformed frame at one time), ``modes`` (the mode shapes of a
+modal result). matplotlib is imported only when drawing, and only its
 ``Figure`` with the Agg canvas (no pyplot); every PNG is written atomically.
 """
 from ._api import KINDS, PlotOptions, default_output, draw, plot_result
