@@ -1,4 +1,4 @@
-"""The command line: ``seisframe run | check | summary | study | plot``."""
+"""The command line: ``seisframe run | check | summary | study | plot | init``, ``seisframe --version``."""
 from __future__ import annotations
 
 import sys
@@ -11,6 +11,21 @@ import typer
 from ._errors import SeisframeError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, help="Seismic parametric studies of planar frames.")
+
+
+def _print_version(value: bool):
+    """``--version``: print ``seisframe X.Y.Z`` and leave."""
+    if value:
+        from . import __version__
+
+        typer.echo(f"seisframe {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(version: bool = typer.Option(False, "--version", callback=_print_version, is_eager=True,
+                                          help="Print seisframe's version and exit.")):
+    """Seismic parametric studies of planar frames."""
 
 
 def _fail(error: SeisframeError):
@@ -285,6 +300,21 @@ def study(
         typer.echo(f"  pareto: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
                    f"elements={row['elements']}: {row['seconds_per_run'] * 1e3:.3g} ms a run, "
                    f"peak error {row['error_peak_displacement']:.2g}")
+
+
+@app.command()
+def init(
+    file: Path = typer.Argument(Path("campaign.toml"), help="The campaign file to write."),
+    force: bool = typer.Option(False, "--force", help="Overwrite FILE if it exists."),
+):
+    """Write a commented starting campaign: the portal frame under two records shipped in data/records."""
+    from ._init_template import write_starting_campaign
+
+    try:
+        written = write_starting_campaign(file, force=force)
+    except SeisframeError as error:
+        _fail(error)
+    typer.echo(f"wrote {written}; next: seisframe check {written} && seisframe run {written}")
 
 
 def _one_line_warnings(show):
