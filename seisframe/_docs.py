@@ -1,0 +1,358 @@
+"""The generated parts of ``docs/``: the result variables' tables from `seisframe.vocabulary`, and the
+command line's options from the Typer app.
+
+A variable of a result is named, dimensioned and labelled in `seisframe.vocabulary`; its row here says
+along which dimensions and when it is present (`DYNAMIC`, `STATIC`, `MODAL`: one place to add a row;
+the rows of the quantities, their peaks and the intensity measures follow from the vocabulary). The
+docs hold each generated part between ``<!-- BEGIN GENERATED id -->`` and ``<!-- END GENERATED id -->``;
+``python -m seisframe._docs`` rewrites them, ``python -m seisframe._docs --check`` says which are stale
+(``tests/test_docs.py`` fails on a stale one).
+"""
+from __future__ import annotations
+
+import re
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from .vocabulary import DIAGNOSTICS, MEASURES, QUANTITIES, RUN_DIMS, attributes, peak_name
+
+__all__ = [
+    "Row", "Coordinate", "DYNAMIC", "STATIC", "MODAL", "COORDINATES", "ATTRIBUTES", "DOCS", "generated",
+    "stale", "rewrite", "variable_table", "coordinate_table", "attribute_table", "command_tables", "click_app",
+]
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+"""The repository's ``docs`` folder."""
+
+
+@dataclass(frozen=True)
+class Row:
+    """A variable of a result.
+
+    Attributes
+    ----------
+    name : str
+        Its name in the dataset.
+    dims : tuple of str
+        Its dimensions, in order.
+    when : str
+        When it is present (empty: always).
+    vocabulary : str or None
+        The `seisframe.vocabulary` name its units and long name are declared under (default `name`).
+    """
+
+    name: str
+    dims: tuple
+    when: str = ""
+    vocabulary: str | None = None
+
+    @property
+    def attrs(self) -> dict:
+        """Its ``units`` and ``long_name``, from the vocabulary."""
+        return attributes(self.vocabulary or self.name)
+
+
+@dataclass(frozen=True)
+class Coordinate:
+    """A coordinate of a result (not declared in the vocabulary: its units and meaning are here)."""
+
+    name: str
+    dims: tuple
+    units: str
+    meaning: str
+    when: str = ""
+
+
+RUN = RUN_DIMS
+WITH_RECORDS = "with `[[records]]`"
+HISTORIES = "`[output] histories = true`"
+
+
+def _quantity_rows():
+    rows = []
+    for q in QUANTITIES.values():
+        asked = f"`\"{q.name}\"` in `[output] quantities`"
+        rows.append(Row(q.name, (*RUN, "time", q.where, "axis"), f"{asked}, {HISTORIES}"))
+        rows.append(Row(peak_name(q.name), (*RUN, q.where, "axis"), asked + "; NaN where the run is not ok"))
+    return rows
+
+
+def _measure_rows():
+    rows = []
+    for name in MEASURES:
+        rows.append(Row(name, ("variant", "scale", "record"), WITH_RECORDS))
+        rows.append(Row(f"applied_{name}", ("variant", "scale", "record"), WITH_RECORDS))
+    return rows
+
+
+DYNAMIC = [
+    *_quantity_rows(),
+    Row("ground_acceleration", ("scale", "record", "time"), f"{WITH_RECORDS}, {HISTORIES}"),
+    Row("status", RUN),
+    *(Row(name, RUN) for name in DIAGNOSTICS),
+    Row("run_key", RUN),
+    Row("frequency", ("variant", "mode")),
+    Row("rayleigh_alpha", ("variant", "damping")),
+    Row("rayleigh_beta", ("variant", "damping")),
+    Row("damping_ratio", ("variant", "damping", "mode")),
+    Row("initial_displacement", ("variant", "node", "axis")),
+    Row("critical_step", ("variant",), '`integrator = "central-difference"`'),
+    Row("scale_factor", ("variant", "scale", "record"), WITH_RECORDS),
+    *_measure_rows(),
+    Row("spectrum", ("record", "period"), WITH_RECORDS),
+]
+"""The variables of a dynamic result (``[analysis] type = "dynamic"``)."""
+
+STATIC = [
+    Row("displacement", ("variant", "node", "axis"), vocabulary="static_displacement"),
+    Row("reaction", ("variant", "support", "axis")),
+    Row("frequency", ("variant", "mode")),
+]
+"""The variables of a static result."""
+
+MODAL = [
+    Row("frequency", ("variant", "mode")),
+    Row("mode_shape", ("variant", "mode", "node", "axis")),
+    Row("rigid_modes", ("variant",)),
+]
+"""The variables of a modal result."""
+
+COORDINATES = [
+    Coordinate("variant", ("variant",), "1", "variant index, 0..n-1"),
+    Coordinate("KEY.PATH", ("variant",), "as in the file",
+               "one coordinate per key `[variants]` varies, named by its dotted path (e.g. `sections.column.I`)",
+               "with `[variants]`"),
+    Coordinate("damping", ("damping",), "1",
+               "the damping ratios ζ of `[damping] zeta`, or the index of each explicit (alpha, beta) pair",
+               "dynamic"),
+    Coordinate("scale", ("scale",), "1 or m/s^2",
+               "the scale targets; attribute `kind` = `factor` | `pga` | `sa`", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record", ("record",), "", "the records' names", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_file", ("record",), "", "the record's file", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_event", ("record",), "", "its event, from the file", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_station", ("record",), "", "its station, from the file", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_component", ("record",), "", "its component, from the file", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_dt", ("record",), "s", "time step of the file", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_npts", ("record",), "1", "number of points in the file", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_units", ("record",), "", "the file's units: `g`, `m/s2` or `gal`", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_format", ("record",), "", "the file's format", f"dynamic, {WITH_RECORDS}"),
+    Coordinate("record_direction", ("record",), "", "direction the record shakes the frame in, `x` or `y`",
+               f"dynamic, {WITH_RECORDS}"),
+    Coordinate("time", ("time",), "s", "0.0 (the initial state), then every `dt × every`", f"dynamic, {HISTORIES}"),
+    Coordinate("period", ("period",), "s", "periods of `spectrum` (`[output] spectrum_periods`)",
+               f"dynamic, {WITH_RECORDS}"),
+    Coordinate("node", ("node",), "", "the kept nodes (`[output] nodes`)"),
+    Coordinate("node_position", ("node", "axis"), "m", "reference position of the node (variant 0)"),
+    Coordinate("axis", ("axis",), "", "`x`, `y`"),
+    Coordinate("mode", ("mode",), "1", "mode number, 1..`[analysis] modes`"),
+    Coordinate("support", ("support",), "", "the supported nodes"),
+    Coordinate("support_kind", ("support",), "", "`fixed` | `pinned` | `roller`"),
+    Coordinate("mesh_node", ("mesh_node",), "", "every node of the mesh (variant 0); interior nodes are `A-B:k`"),
+    Coordinate("mesh_node_position", ("mesh_node", "axis"), "m", "reference position of the mesh node (variant 0)"),
+    Coordinate("element_node", ("element", "element_end"), "1",
+               "the mesh node (index along `mesh_node`) at each end of the element"),
+    Coordinate("element_end", ("element_end",), "", "`A`, `B`: the element's ends"),
+    Coordinate("element_member", ("element",), "1", "the member (index along `member`) the element belongs to"),
+    Coordinate("member", ("member",), "", "the members, `from-to`"),
+    Coordinate("member_start", ("member",), "", "the member's `from` node"),
+    Coordinate("member_end", ("member",), "", "the member's `to` node"),
+    Coordinate("member_elements", ("member",), "1", "the member's number of elements"),
+    Coordinate("hinge", ("hinge",), "", "the nodes where members meet through a revolute joint"),
+]
+"""Every coordinate of a result (``KEY.PATH`` stands for the varied keys)."""
+
+ATTRIBUTES = [
+    ("seisframe_version", "seisframe's version", ""),
+    ("numba_version", "numba's version", ""),
+    ("numpy_version", "NumPy's version", ""),
+    ("xarray_version", "xarray's version", ""),
+    ("netcdf4_version", "netCDF4-python's version", ""),
+    ("python_version", "Python's version", ""),
+    ("platform", "the operating system and machine", ""),
+    ("fastmath", "1 when the kernels were compiled with fastmath (`SEISFRAME_FASTMATH`), else 0", ""),
+    ("campaign", "the campaign file's text, whole", ""),
+    ("analysis_type", "`dynamic` | `static` | `modal`", ""),
+    ("formulation", "`[analysis] formulation`", ""),
+    ("integrator", "`[analysis] integrator`", ""),
+    ("initial", "`[analysis] initial`", ""),
+    ("dt", "the analysis step, s", "dynamic"),
+    ("output_every", "`[output] every`: steps between stored samples", "dynamic"),
+    ("histories", "1 when the histories were kept (`[output] histories`), else 0", "dynamic"),
+    ("newton_tolerance", "`[analysis] tolerance`", "dynamic"),
+    ("record_processing", "what `[processing]` did to every record, in order", f"dynamic, {WITH_RECORDS}"),
+]
+"""Every global attribute of a result: (name, meaning, when)."""
+
+
+def _cell(text) -> str:
+    return str(text).replace("|", "\\|")
+
+
+def variable_table(rows) -> str:
+    """The Markdown table of result variables: name, dims, units, long name, when present."""
+    lines = ["| variable | dims | units | long name | present |", "|---|---|---|---|---|"]
+    for row in rows:
+        a = row.attrs
+        lines.append(f"| `{row.name}` | {', '.join(row.dims)} | {_cell(a['units'])} | {_cell(a['long_name'])} "
+                     f"| {row.when or 'always'} |")
+    return "\n".join(lines)
+
+
+def coordinate_table() -> str:
+    """The Markdown table of the coordinates."""
+    lines = ["| coordinate | dims | units | meaning | present |", "|---|---|---|---|---|"]
+    for c in COORDINATES:
+        lines.append(f"| `{c.name}` | {', '.join(c.dims)} | {c.units or '-'} | {c.meaning} | {c.when or 'always'} |")
+    return "\n".join(lines)
+
+
+def attribute_table() -> str:
+    """The Markdown table of the global attributes."""
+    lines = ["| attribute | meaning | present |", "|---|---|---|"]
+    lines += [f"| `{name}` | {meaning} | {when or 'always'} |" for name, meaning, when in ATTRIBUTES]
+    return "\n".join(lines)
+
+
+def _plain(text) -> str:
+    """Help text without Rich's escapes (``\\[output]``)."""
+    return (text or "").replace("\\[", "[").replace("\n\n", " ").replace("\n", " ").strip()
+
+
+def _is_argument(param) -> bool:
+    return param.param_type_name == "argument"
+
+
+def _is_flag(param) -> bool:
+    return not _is_argument(param) and bool(getattr(param, "is_flag", False))
+
+
+def _default(param) -> str:
+    if param.required:
+        return "required"
+    if _is_flag(param):
+        return "off"
+    if param.default is None:
+        return "-"
+    return f"`{param.default}`"
+
+
+def _value(param) -> str:
+    """The kind of value the parameter takes: flag, path, text, integer, number."""
+    if _is_flag(param):
+        return "flag"
+    descriptor = getattr(param, "type_descriptor", None)  # typer >= 0.20 (its own click)
+    name = descriptor.annotation.__name__ if descriptor is not None else param.type.name
+    return {"Path": "path", "str": "text", "int": "integer", "float": "number"}.get(name, name.lower())
+
+
+def _param_name(param) -> str:
+    if _is_argument(param):
+        return f"`{param.name.upper()}`"
+    return ", ".join(f"`{o}`" for o in (*param.opts, *param.secondary_opts))
+
+
+def _usage(command, name) -> str:
+    args = [p.name.upper() if p.required else f"[{p.name.upper()}]" for p in command.params if _is_argument(p)]
+    return " ".join(["seisframe", name, *args, "[OPTIONS]"])
+
+
+def _param_table(params) -> str:
+    lines = ["| argument / option | value | default | what it does |", "|---|---|---|---|"]
+    for p in params:
+        lines.append(f"| {_param_name(p)} | {_value(p)} | {_default(p)} | {_cell(_plain(getattr(p, 'help', '')))} |")
+    return "\n".join(lines)
+
+
+def click_app():
+    """The command line as the click group Typer builds (commands, their parameters)."""
+    import typer
+
+    from .cli import app
+
+    return typer.main.get_command(app)
+
+
+def _with_help(command, name, parent=None):
+    """The command's parameters and its ``--help`` option."""
+    ctx = command.make_context(name, [], parent=parent, resilient_parsing=True)
+    return ctx, [*command.params, command.get_help_option(ctx)]
+
+
+def command_tables() -> str:
+    """One section a command: usage, its help's first paragraph, the table of its arguments and options."""
+    group = click_app()
+    ctx, params = _with_help(group, "seisframe")
+    out = ["### `seisframe [OPTIONS] COMMAND`", "", _plain(group.help), "", _param_table(params)]
+    for name, command in group.commands.items():
+        _, params = _with_help(command, name, ctx)
+        out += ["", f"### `{_usage(command, name)}`", "", _plain((command.help or "").split("\n\n")[0]), "",
+                _param_table(params)]
+    return "\n".join(out)
+
+
+def generated() -> dict:
+    """{(doc file name, block id): Markdown} of every generated part."""
+    return {
+        ("result-dataset.md", "dynamic"): variable_table(DYNAMIC),
+        ("result-dataset.md", "static"): variable_table(STATIC),
+        ("result-dataset.md", "modal"): variable_table(MODAL),
+        ("result-dataset.md", "coordinates"): coordinate_table(),
+        ("result-dataset.md", "attributes"): attribute_table(),
+        ("command-line.md", "commands"): command_tables(),
+    }
+
+
+def _block(block_id):
+    return re.compile(rf"(<!-- BEGIN GENERATED {block_id} [^>]*-->\n)(.*?)(<!-- END GENERATED {block_id} -->)",
+                      re.DOTALL)
+
+
+def _replaced(text, block_id, body, name):
+    pattern = _block(block_id)
+    if not pattern.search(text):
+        raise ValueError(f"docs/{name}: no block <!-- BEGIN GENERATED {block_id} ... --> ... <!-- END GENERATED "
+                         f"{block_id} -->")
+    return pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(3), text)
+
+
+def _updated(folder=DOCS) -> dict:
+    """{doc file name: (current text, text with every generated block rewritten)}."""
+    out = {}
+    for (name, block_id), body in generated().items():
+        current = out[name][1] if name in out else (folder / name).read_text(encoding="utf-8")
+        original = out[name][0] if name in out else current
+        out[name] = (original, _replaced(current, block_id, body, name))
+    return out
+
+
+def stale(folder=DOCS) -> list:
+    """The doc files whose generated blocks differ from what the code gives now."""
+    return [name for name, (now, fresh) in _updated(folder).items() if now != fresh]
+
+
+def rewrite(folder=DOCS) -> list:
+    """Rewrite the generated blocks of the docs; the files changed."""
+    changed = []
+    for name, (now, fresh) in _updated(folder).items():
+        if now != fresh:
+            (folder / name).write_text(fresh, encoding="utf-8")
+            changed.append(name)
+    return changed
+
+
+def main(argv=None):
+    """``python -m seisframe._docs [--check]``."""
+    argv = sys.argv[1:] if argv is None else argv
+    if "--check" in argv:
+        names = stale()
+        for name in names:
+            print(f"docs/{name}: generated part out of date; run python -m seisframe._docs")
+        return 1 if names else 0
+    for name in rewrite():
+        print(f"rewrote docs/{name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
