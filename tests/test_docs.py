@@ -18,6 +18,7 @@ from seisframe import _docs
 from seisframe.config import load_campaign
 from seisframe.config._schema import Campaign
 from seisframe.plots import KINDS
+from seisframe.solvers._api import STOP_REASONS
 from seisframe.vocabulary import (LAYOUT_DIMS, MEASURES, QUANTITIES, RUN_DIMS, STATUSES, VARIABLES,
                                   peak_name)
 
@@ -46,7 +47,7 @@ def test_every_vocabulary_name_is_documented():
     text = doc("result-dataset.md")
     missing = sorted(n for n in vocabulary_names() if f"`{n}`" not in text)
     assert not missing, f"not in docs/result-dataset.md: {missing}"
-    for name in (*RUN_DIMS, *LAYOUT_DIMS, *STATUSES):
+    for name in (*RUN_DIMS, *LAYOUT_DIMS, *STATUSES, *filter(None, STOP_REASONS)):
         assert f"`{name}`" in text, name
 
 
@@ -128,7 +129,8 @@ def test_every_name_of_real_results_is_documented(results):
                     assert var.attrs[key] == row.attrs[key], f"{case}: {name}.{key}"
             seen.add(name)
         for name, coord in ds.coords.items():
-            entry = coordinates["KEY.PATH" if name in varied else name]
+            entry = coordinates.get("KEY.PATH" if name in varied else name)
+            assert entry is not None, f"{case}: coordinate {name} has no entry in seisframe/_docs.py COORDINATES"
             assert f"`{entry.name}`" in text, f"{case}: coordinate {name} is not in docs/result-dataset.md"
             assert coord.dims == entry.dims, f"{case}: coordinate {name} has dims {coord.dims}"
             if "units" in coord.attrs:
@@ -307,4 +309,4 @@ def test_readme_points_to_the_docs():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for name in ("campaign-file.md", "result-dataset.md", "command-line.md"):
         assert f"docs/{name}" in readme
-    assert "../shared" not in readme
+    assert "../shared" not in readme and "FORMATS.md" not in readme  # a clone has only the repository
