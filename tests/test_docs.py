@@ -10,17 +10,15 @@ import typing
 from pathlib import Path
 
 import pytest
-import xarray as xr
+from campaigns import PORTAL_FRAME, run_dataset
 from pydantic import BaseModel
 
-from campaigns import PORTAL_FRAME, run_dataset
 from seisframe import _docs
 from seisframe.config import load_campaign
 from seisframe.config._schema import Campaign
 from seisframe.plots import KINDS
 from seisframe.solvers._api import STOP_REASONS
-from seisframe.vocabulary import (LAYOUT_DIMS, MEASURES, QUANTITIES, RUN_DIMS, STATUSES, VARIABLES,
-                                  peak_name)
+from seisframe.vocabulary import LAYOUT_DIMS, MEASURES, QUANTITIES, RUN_DIMS, STATUSES, VARIABLES, peak_name
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"

@@ -6,7 +6,6 @@ import tomllib
 from pathlib import Path
 
 import xarray as xr
-
 from campaigns import run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
