@@ -203,14 +203,14 @@ def coordinate_table() -> str:
     """The Markdown table of the coordinates."""
     lines = ["| coordinate | dims | units | meaning | present |", "|---|---|---|---|---|"]
     for c in COORDINATES:
-        lines.append(f"| `{c.name}` | {', '.join(c.dims)} | {c.units or '-'} | {c.meaning} | {c.when or 'always'} |")
+        lines.append(f"| `{c.name}` | {', '.join(c.dims)} | {c.units or '-'} | {_cell(c.meaning)} | {c.when or 'always'} |")
     return "\n".join(lines)
 
 
 def attribute_table() -> str:
     """The Markdown table of the global attributes."""
     lines = ["| attribute | meaning | present |", "|---|---|---|"]
-    lines += [f"| `{name}` | {meaning} | {when or 'always'} |" for name, meaning, when in ATTRIBUTES]
+    lines += [f"| `{name}` | {_cell(meaning)} | {when or 'always'} |" for name, meaning, when in ATTRIBUTES]
     return "\n".join(lines)
 
 

@@ -308,3 +308,16 @@ def test_readme_points_to_the_docs():
     for name in ("campaign-file.md", "result-dataset.md", "command-line.md"):
         assert f"docs/{name}" in readme
     assert "../shared" not in readme and "FORMATS.md" not in readme  # a clone has only the repository
+
+
+@pytest.mark.parametrize("name", ["campaign-file.md", "result-dataset.md", "command-line.md"])
+def test_tables_are_well_formed(name):
+    """Every row of a Markdown table has its header's cells (an unescaped | in a cell breaks the row)."""
+    width = None
+    for number, line in enumerate(doc(name).splitlines(), 1):
+        if not line.startswith("|"):
+            width = None
+            continue
+        cells = len(_cells(line))
+        width = cells if width is None else width
+        assert cells == width, f"docs/{name}:{number}: {cells} cells, the table has {width}"
