@@ -213,3 +213,16 @@ path = "modes.nc"
     check_result(tmp_path / "copy.nc")
     done = run_cli("check", tmp_path / "c.toml")
     assert done.exit_code == 0 and "61.31" in done.output, done.output
+
+
+def test_an_ida_of_drift_reads_the_largest_storey_drift(shaken):
+    """Without a pair chosen, an IDA of the drift ratio is the largest over the pairs (the maximum
+    interstorey drift); one pair is chosen by name."""
+    from seisframe.analysis import ida_curves
+
+    curves = ida_curves(shaken, "peak_drift_ratio", variant=0, damping=0.05)
+    expected = shaken.peak_drift_ratio.isel(variant=0).sel(damping=0.05).max("drift")
+    np.testing.assert_array_equal(curves.peak.values, expected.transpose(*curves.peak.dims).values)
+    one = ida_curves(shaken, "peak_drift_ratio", variant=0, damping=0.05, select={"drift": "C-D"})
+    np.testing.assert_array_equal(one.peak.values, shaken.peak_drift_ratio.isel(variant=0).sel(
+        damping=0.05, drift="C-D").transpose(*one.peak.dims).values)

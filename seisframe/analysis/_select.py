@@ -68,7 +68,8 @@ def at_location(peaks, node=None, support=None, axis="x", select=None):
     axis : str
         ``x`` or ``y`` along ``axis`` (ignored by a variable without one).
     select : dict, optional
-        Dimension -> value for any other dimension of the variable (e.g. a drift's pair).
+        Dimension -> value for any other dimension of the variable (e.g. a drift's pair; without one,
+        a drift ratio is the largest over the pairs, the maximum interstorey drift).
 
     Returns
     -------
@@ -96,6 +97,9 @@ def at_location(peaks, node=None, support=None, axis="x", select=None):
             raise SeisframeError(f"{dim}: {peaks.name} has no {dim} dimension")
         peaks = _pick(peaks, dim, value, dim)
         label.append(f"{dim} {value}")
+    if "drift" in peaks.dims and peaks.sizes["drift"] > 1:  # the storeys' largest: the usual demand
+        label.append(f"largest of drift {names(peaks['drift'].values)}")
+        peaks = peaks.max("drift", skipna=False, keep_attrs=True)
     for dim in [d for d in peaks.dims if d not in RUN_DIMS]:
         if peaks.sizes[dim] != 1:
             raise SeisframeError(f"{peaks.name}: give {dim}= (one of {names(peaks[dim].values)})")
