@@ -240,7 +240,7 @@ def test_a_spreadsheet_csv_and_a_target_in_gal(tmp_path):
 
 def test_the_shipped_design_spectrum_is_asce7_dmax():
     """data/spectra/asce7-dmax.csv against ASCE 7-16 §11.4.6 written out here: SDS = 1.0 g, SD1 = 0.6 g,
-    TL = 8 s; the far-field IDA reads it (times its time factor 1/8)."""
+    TL = 8 s; the shipped moment-frame IDA reads it (at prototype scale: time factor 1)."""
     table = file_table(ROOT / "data" / "spectra" / "asce7-dmax.csv")
     t, sa = table[:, 0], table[:, 1] / G
     sds, sd1, tl = 1.0, 0.6, 8.0
@@ -249,8 +249,8 @@ def test_the_shipped_design_spectrum_is_asce7_dmax():
                 for p in t]
     np.testing.assert_allclose(sa, expected, rtol=1e-5)  # six digits in the file
     assert {0.12, 0.6, 8.0} <= set(t) and t[0] == 0.01 and t[-1] == 10.0
-    cf = load_campaign(ROOT / "configs" / "farfield-ida.toml")
-    np.testing.assert_array_equal(cf.target.period, t * 0.125)
+    cf = load_campaign(ROOT / "configs" / "moment-frame-ida.toml")
+    np.testing.assert_array_equal(cf.target.period, t)
 
 
 BAD = {
