@@ -93,7 +93,10 @@ def time_grid(analysis, records):
         raise SeisframeError("analysis.duration: needed when the campaign has no [[records]]")
     n_steps = int(math.floor(duration / dt + 1e-9))
     if n_steps < 1:
-        raise SeisframeError(f"analysis.duration: {duration} s is shorter than one step of {dt} s")
+        longest = max(records, key=lambda r: r.duration) if analysis.duration is None else None
+        source = "" if longest is None else (
+            f" (the longest record's, {longest.name!r}: {longest.npts} sample(s); give analysis.duration)")
+        raise SeisframeError(f"analysis.duration: {duration:g} s{source} is shorter than one step of {dt:g} s")
     return dt, n_steps
 
 

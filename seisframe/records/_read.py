@@ -169,7 +169,10 @@ def read_record(path, *, name=None, units=None, channel=None):
     if path.suffix.lower() == ".at2" or (text is not None and text.lstrip().startswith("PEER")):
         if unit is not None and unit != "g":
             raise SeisframeError(f"{path}: an AT2 file is in units of g, not {units!r}")
-        dt, samples, meta = _parse_at2(path, raw.decode("latin-1"))
+        if text is None or not raw.isascii():
+            text = raw.decode("latin-1")
+        del raw  # from here the text alone: a long record's bytes are not held twice
+        dt, samples, meta = _parse_at2(path, text)
     elif text is not None and _looks_two_column(text):
         if unit is None:
             raise SeisframeError(f"{path}: a two-column text file does not say its units: give units")
@@ -241,25 +244,60 @@ def _number(path, lineno, token):
 
 def _parse_at2(path, text):
     """``(dt, samples in g, metadata)`` of a PEER AT2 file."""
-    lines = text.splitlines()
+    lines, body = _split_header(text, 4)
     if len(lines) < 4:
         raise SeisframeError(f"{path}: an AT2 file needs 4 header lines, found {len(lines)}")
     stated = _UNITS_OF.search(lines[2])
     if stated and stated.group(1).upper().rstrip(".,;") != "G":
         raise SeisframeError(f"{path}, line 3: not an acceleration in units of g: {lines[2].strip()!r}")
     npts, dt = _at2_npts_dt(path, lines[3])
-    samples = [_number(path, i, tok) for i, line in enumerate(lines[4:], 5) for tok in line.split()]
-    if len(samples) != npts:
-        raise SeisframeError(
-            f"{path}, line 4: header says NPTS={npts} but the file holds {len(samples)} samples"
-        )
+    samples = _at2_samples(path, body, npts)
     fields = [f.strip() for f in lines[1].split(",")]
     meta = {"dt": dt, "npts": npts, "units": "g", "format": "AT2"}
     if len(fields) >= 3:
         meta.update(event=", ".join(fields[:-2]), station=fields[-2], component=fields[-1])
     else:
         meta["event"] = lines[1].strip()
-    return dt, np.array(samples), meta
+    return dt, samples, meta
+
+
+_LINE_BREAK = re.compile("\r\n|[\n\r\v\f\x1c\x1d\x1e\x85\u2028\u2029]")
+"""The line boundaries of `str.splitlines`."""
+
+
+def _split_header(text, count):
+    """The first `count` lines of `text` (as `str.splitlines` gives them; fewer if it has fewer) and
+    the text after them, without splitting the rest into lines."""
+    lines, start = [], 0
+    for match in _LINE_BREAK.finditer(text):
+        lines.append(text[start:match.start()])
+        start = match.end()
+        if len(lines) == count:
+            return lines, text[start:]
+    if start < len(text):
+        lines.append(text[start:])
+    return lines, ""
+
+
+def _at2_samples(path, body, npts):
+    """The samples of an AT2 file (the text after its header), in g, as float64.
+
+    Parsed at once by NumPy: no list of Python floats, so a record of 10⁶ samples costs its 8 MB and
+    its text, not 40 MB more. Anything unusual (a token that is not a plain number, a count that is
+    not NPTS, a non-finite sample) is parsed again token by token, for the error naming the line.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)  # older NumPy: stops at a bad token and warns
+        try:
+            samples = np.fromstring(body, sep=" ")
+        except (ValueError, DeprecationWarning):
+            samples = None
+    if samples is not None and samples.size == npts and np.isfinite(samples).all():
+        return samples
+    values = [_number(path, i, tok) for i, line in enumerate(body.splitlines(), 5) for tok in line.split()]
+    if len(values) != npts:
+        raise SeisframeError(f"{path}, line 4: header says NPTS={npts} but the file holds {len(values)} samples")
+    return np.array(values)
 
 
 _UNITS_OF = re.compile(r"UNITS\s+OF\s+(\S+)", re.IGNORECASE)

@@ -92,13 +92,17 @@ def rayleigh_coefficients(omega, zeta, modes, bending=None):
 
 
 def modal_damping_ratios(omega, bending, alpha, beta):
-    """Damping ratio of each flexible mode under ``C = αM + βK_b``: ``−Re λ / |λ|`` of the damped
-    system's eigenvalues λ, on the modes given (1).
+    """Damping ratio of each flexible mode under ``C = αM + βK_b``, from the damped system's
+    eigenvalues on the modes given (1 and above: overdamped).
 
     C is not proportional to K = K_b + K_ax, so the modes couple: the ratio is not the diagonal
     ``(α + β κᵢ)/(2ωᵢ)`` alone (the fit sets that; a higher mode can be 10 % off it). On the m
     mass-normalised modes Φ the free vibration is ``η̈ + (αI + βΦᵀK_bΦ) η̇ + Ω² η = 0``; its 2m
-    eigenvalues, in conjugate pairs, are sorted by modulus and matched to the modes in order.
+    eigenvalues come in pairs, one a mode: a complex conjugate pair (underdamped), or two real roots
+    s₁, s₂ (overdamped, ζ ≥ 1), paired by their eigenvectors' shape (`_real_pairs`). A pair's ratio
+    is ``−(λ₁ + λ₂) / (2 √(λ₁ λ₂))``, its natural frequency ``√(λ₁ λ₂)`` (``−Re λ/|λ|`` and
+    ``|λ|`` for a conjugate pair; for an overdamped mode, ``s₁ s₂ = ω²``, ``s₁ + s₂ = −2ζω``); the
+    pairs sorted by natural frequency are matched to the modes in order.
 
     Parameters
     ----------
@@ -120,9 +124,30 @@ def modal_damping_ratios(omega, bending, alpha, beta):
     state[:m, m:] = np.eye(m)
     state[m:, :m] = -np.diag(omega ** 2)
     state[m:, m:] = -(alpha * np.eye(m) + beta * np.asarray(bending))
-    roots = np.linalg.eigvals(state)
-    roots = roots[np.argsort(np.abs(roots), kind="stable")]
-    return np.array([-roots[2 * k].real / abs(roots[2 * k]) for k in range(m)])
+    roots, vectors = np.linalg.eig(state)
+    pairs = [(r, np.conj(r)) for r in roots[roots.imag > 0]]
+    real = np.flatnonzero(roots.imag == 0)
+    pairs += [(roots[real[i]].real, roots[real[j]].real) for i, j in _real_pairs(vectors[:m, real])]
+    natural = np.array([np.sqrt(abs(a * b)) for a, b in pairs])
+    ratio = np.array([-(a + b).real / (2.0 * n) for (a, b), n in zip(pairs, natural)])
+    return ratio[np.argsort(natural, kind="stable")]
+
+
+def _real_pairs(shapes):
+    """Pairs of columns of `shapes` (modal displacements of the real eigenvectors of the damped
+    system), greedily by the largest |cos| of the angle between them: the two real roots of an
+    overdamped mode share its shape (exactly when C does not couple it to the others)."""
+    unit = shapes / np.linalg.norm(shapes, axis=0)
+    similar = np.abs(unit.conj().T @ unit)
+    np.fill_diagonal(similar, -1.0)
+    left = list(range(shapes.shape[1]))
+    out = []
+    while left:
+        i, j = max(((i, j) for i in left for j in left if i < j), key=lambda p: similar[p])
+        out.append((i, j))
+        left.remove(i)
+        left.remove(j)
+    return out
 
 
 def critical_step(model, formulation, u=None):
