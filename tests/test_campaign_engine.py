@@ -394,3 +394,27 @@ def test_why_a_run_stopped(formulation, integrator):
                    np.zeros(model.n_coordinates), workers=1)
     assert list(out["status"][:3]) == ["ok", "diverged", "diverged"]
     assert list(out["stop_reason"][:3]) == ["", "non-finite state", "runaway displacement"]
+
+
+def test_a_duration_that_cuts_a_record_s_strong_motion_says_so(tmp_path):
+    """El Centro 180 reaches 95 % of its Arias intensity at 24.6 s (its D5-95 ends there, computed here
+    from the file): an analysis of 10 s warns in one line, naming the record, what the frame feels and
+    the duration that keeps it; one of 30 s does not."""
+    import warnings as w
+
+    from seisframe.campaign import InputTruncatedWarning
+    from seisframe.records import read_record
+
+    record = read_record(CLASSIC / RECORDS["elcentro"])
+    cumulative = np.cumsum(record.acceleration ** 2)
+    t95 = np.searchsorted(cumulative, 0.95 * cumulative[-1]) * record.dt
+    felt = cumulative[int(10.0 / record.dt)] / cumulative[-1]
+    assert 20 < t95 < 30
+    with pytest.warns(InputTruncatedWarning) as caught:
+        cf = portal(tmp_path, records=("elcentro",), duration=10.0)
+        run_campaign(cf, tmp_path / "short.nc")
+    message = str(caught[0].message)
+    assert "'elcentro'" in message and f"{felt:.1%}" in message and f"duration to {np.ceil(t95):g} s" in message
+    with w.catch_warnings():
+        w.simplefilter("error", InputTruncatedWarning)
+        run_campaign(portal(tmp_path, records=("elcentro",), duration=30.0, name="long.toml"), tmp_path / "long.nc")

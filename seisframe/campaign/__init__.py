@@ -1,6 +1,6 @@
 """Campaigns: the grid of variants × damping × scale × record, planned, batched and run to a result file."""
 from ._batch import BatchResult, BatchTask, run_batch
-from ._inputs import InputFilteredWarning, read_inputs, scale_factors, time_grid, unit_ground
+from ._inputs import InputFilteredWarning, InputTruncatedWarning, read_inputs, scale_factors, time_grid, unit_ground
 from ._plan import DynamicPlan, plan_dynamic, scale_periods, warn_target_coverage
 from ._run import CampaignReport, Progress, output_path, run_campaign
 from ._schedule import dask_client, execute
@@ -9,6 +9,6 @@ from ._variants import Variant, damping_table, mesh_layout, output_nodes, partic
 __all__ = [
     "run_campaign", "CampaignReport", "Progress", "output_path", "plan_dynamic", "DynamicPlan", "scale_periods",
     "warn_target_coverage", "BatchTask",
-    "BatchResult", "run_batch", "execute", "dask_client", "InputFilteredWarning", "read_inputs", "scale_factors", "time_grid", "unit_ground",
+    "BatchResult", "run_batch", "execute", "dask_client", "InputFilteredWarning", "InputTruncatedWarning", "read_inputs", "scale_factors", "time_grid", "unit_ground",
     "Variant", "damping_table", "mesh_layout", "output_nodes", "participation", "prepare_variant",
 ]

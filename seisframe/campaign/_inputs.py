@@ -144,15 +144,46 @@ class InputFilteredWarning(SeisframeWarning):
     """The analysis step is coarser than a record's: the frame feels less than the file holds."""
 
 
+class InputTruncatedWarning(SeisframeWarning):
+    """The analysis ends before a record's strong motion does: the frame feels less than the file holds."""
+
+
+def _arias_until(record, time):
+    """The part of a record's Arias intensity felt until `time` (s), and the time (s) its 95 % is reached."""
+    cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (record.acceleration[1:] ** 2 + record.acceleration[:-1] ** 2))])
+    if cumulative[-1] == 0.0:
+        return 1.0, 0.0
+    felt = np.interp(time, np.arange(len(cumulative)) * record.dt, cumulative) / cumulative[-1]
+    return float(felt), float(np.interp(0.95, cumulative / cumulative[-1], np.arange(len(cumulative)) * record.dt))
+
+
+def _warn_truncated(campaign_file, record, end):
+    """One line when the analysis, ending at `end` (s), ends before a record's strong motion does (95 % of
+    its Arias intensity, the end of its significant duration D5-95)."""
+    if end >= record.duration:
+        return
+    felt, t95 = _arias_until(record, end)
+    if end >= t95:
+        return
+    warnings.warn_explicit(
+        f"record {record.name!r}: the analysis ends at {end:g} s, the record at {record.duration:g} s: the frame "
+        f"feels {felt:.1%} of its Arias intensity (95 % of it is reached at {t95:.3g} s), while its scale factor "
+        f"and intensity measures are of the whole record; set analysis.duration to {math.ceil(t95):g} s or more, or "
+        "leave it out (the longest record's)", InputTruncatedWarning, filename=str(campaign_file.path), lineno=0,
+        module="seisframe")
+
+
 def applied_measures(campaign_file, records, unit, dt):
     """Intensity measures of each record as the frame feels it (dict of name → (n_record,)): on the
     analysis grid after resampling, up to the record's end or the analysis' duration; a warning (one
-    line) for each record the step filters by more than `FILTERED` of its PGA or Arias intensity."""
+    line) for each record the step filters by more than `FILTERED` of its PGA or Arias intensity, and for
+    each the duration cuts by more than that of its Arias intensity."""
     found = []
     for record, row in zip(records, unit):
         n = min(len(row), int(math.floor(record.duration / dt + 1e-9)) + 1)
         applied = intensity_measures(Record(name=record.name, dt=dt, acceleration=row[:max(n, 2)]))
         found.append(applied)
+        _warn_truncated(campaign_file, record, (len(row) - 1) * dt)
         if dt > record.dt * (1 + 1e-9):
             whole, kept = intensity_measures(record), intensity_measures(resample(record, dt))
             if min(kept["pga"] / whole["pga"], kept["arias"] / whole["arias"]) >= 1.0 - FILTERED:

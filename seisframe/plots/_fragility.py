@@ -92,6 +92,6 @@ def plot_fragility(ds, options, name):
     note = f"; {f.treated_as_exceedance} run(s) not ok counted as exceeding"
     note += f"; {f.censored} record(s) never exceed (censored)" if f.censored else ""
     axis = f" ({options.axis})" if "axis" in ds[f.quantity].dims else ""
-    ax.set_title(f"{name}: fragility, {f.quantity.replace('_', ' ')}{axis} ≥ {f.limit:g} {f.units} at {where or f.location}\n"
+    ax.set_title(f"{name}: fragility, {f.quantity.replace('_', ' ')}{axis} ≥ {f.limit:g}{'' if f.units == '1' else ' ' + f.units} at {where or f.location}\n"
                  f"{run.label}{note}", fontsize=9, wrap=True)
     return fig
