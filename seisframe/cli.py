@@ -210,8 +210,8 @@ def summary(result: Path = typer.Argument(..., help="A result file written by se
 @app.command()
 def plot(
     result: Path = typer.Argument(..., help="A result file written by seisframe run."),
-    kind: str = typer.Argument(..., help="history | ida | spectrum | shape | modes."),
-    output: Optional[Path] = typer.Option(None, "-o", "--output", help="The figure, .png, .svg or .pdf by its name (default: <result stem>-<kind>.png beside it)."),
+    kind: str = typer.Argument(..., help="history | ida | spectrum | shape | modes | animate."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="The figure, .png, .svg or .pdf by its name; animate: .gif or .mp4 (default: <result stem>-<kind>.png, .gif, beside it)."),
     quantity: str = typer.Option("displacement", "--quantity", help="history, ida: displacement | velocity | acceleration | reaction."),
     node: Optional[str] = typer.Option(None, "--node", help="history, ida: the node (default: the largest peak)."),
     support: Optional[str] = typer.Option(None, "--support", help="history, ida of reaction: the support (default: the largest peak)."),
@@ -222,16 +222,22 @@ def plot(
     record: Optional[str] = typer.Option(None, "--record", help="history, shape: the record, a name or an index (default the first)."),
     all_records: bool = typer.Option(False, "--all-records", help="history: every record (thin) and their median."),
     time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),
-    magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes: the drawing factor (default: the largest displacement at 10 % of the frame, modes 15 %)."),
+    times: Optional[str] = typer.Option(None, "--times", help="shape: several times in one figure, s, e.g. 0.1,0.2,0.5 (each the nearest stored)."),
+    frames: Optional[int] = typer.Option(None, "--frames", help="shape: N shapes evenly spaced over the run, in one figure."),
+    trace: Optional[str] = typer.Option(None, "--trace", help="shape, animate: draw this node's path over the whole run."),
+    every: int = typer.Option(1, "--every", min=1, help="animate: one frame every N stored steps."),
+    fps: float = typer.Option(20.0, "--fps", min=0.1, help="animate: frames a second."),
+    magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes, animate: the drawing factor, 1 = true scale (default shape: true scale, or the largest displacement at 10 % of the frame when smaller; modes 15 %)."),
     count: int = typer.Option(4, "--count", help="modes: how many modes."),
     size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
 ):
-    """Plot a result: a response history, IDA curves, the records' spectra, the deformed shape or the mode shapes."""
-    from .plots import Choice, PlotOptions, parse_size, plot_result
+    """Plot a result: a response history, IDA curves, the records' spectra, the deformed shape, the mode shapes, or an animation of a run."""
+    from .plots import Choice, PlotOptions, parse_size, parse_times, plot_result
 
     try:
         options = PlotOptions(
             quantity=quantity, node=node, support=support, axis=axis, all_records=all_records, time=time,
+            times=parse_times(times), frames=frames, trace=trace, every=every, fps=fps,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
             count=count, size=parse_size(size))
         written = plot_result(result, kind, output, options)

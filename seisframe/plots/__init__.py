@@ -1,28 +1,36 @@
 """Plots of a result dataset: `seisframe plot RESULT KIND`.
 
 Kinds: ``history`` (a response history with the input beneath), ``ida`` (incremental dynamic analysis
-curves), ``spectrum`` (the records' stored spectra), ``shape`` (the deformed frame at one time),
-``modes`` (the mode shapes of a modal result). matplotlib is imported only when drawing, and only its
+curves), ``spectrum`` (the records' stored spectra), ``shape`` (the deformed frame at one or more
+times, by the element's cubic where the result keeps shapes), ``modes`` (the mode shapes of a modal
+result), ``animate`` (a GIF or MP4 of one run). `deformed_shape` gives the element's cubic at a time
+as positions, for notebooks. matplotlib is imported only when drawing, and only its
 ``Figure`` with the Agg canvas (no pyplot); every PNG is written atomically.
 """
-from ._api import KINDS, PlotOptions, default_output, draw, plot_result
+from ._animate import Animation, animation_data, write_animation
+from ._api import KINDS, MOVIE_KINDS, PlotOptions, default_output, draw, plot_result
 from ._figure import DEFAULT_SIZE, DPI, new_figure, parse_size, save_figure
-from ._frame import Geometry, auto_magnification, frame_geometry, frame_members, frame_size, member_chain
+from ._frame import (Geometry, auto_magnification, frame_geometry, frame_members, frame_size, member_chain,
+                     shape_magnification)
+from ._geometry import deformed_shape, element_curves, element_length, has_shapes, hermite_curve
 from ._history import History, history_data, plot_history
 from ._ida import PERCENTILES, IdaCurves, ida_curves, plot_ida, stopped_percentile
 from ._modes import MODE_FRACTION, modes_shown, plot_modes
 from ._result import QUANTITIES, Choice, open_result, run_label
-from ._shape import SHAPE_FRACTION, Shape, shape_data, plot_shape
+from ._shape import SHAPE_FRACTION, STRAIGHT, Shape, parse_times, plot_shape, shape_data
 from ._spectrum import first_period, plot_spectrum
 
 __all__ = [
-    "KINDS", "PlotOptions", "default_output", "draw", "plot_result",
+    "Animation", "animation_data", "write_animation",
+    "KINDS", "MOVIE_KINDS", "PlotOptions", "default_output", "draw", "plot_result",
     "DEFAULT_SIZE", "DPI", "new_figure", "parse_size", "save_figure",
     "Geometry", "auto_magnification", "frame_geometry", "frame_members", "frame_size", "member_chain",
+    "shape_magnification",
+    "deformed_shape", "element_curves", "element_length", "has_shapes", "hermite_curve",
     "History", "history_data", "plot_history",
     "PERCENTILES", "IdaCurves", "ida_curves", "plot_ida", "stopped_percentile",
     "MODE_FRACTION", "modes_shown", "plot_modes",
     "QUANTITIES", "Choice", "open_result", "run_label",
-    "SHAPE_FRACTION", "Shape", "shape_data", "plot_shape",
+    "SHAPE_FRACTION", "STRAIGHT", "Shape", "parse_times", "plot_shape", "shape_data",
     "first_period", "plot_spectrum",
 ]

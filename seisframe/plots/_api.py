@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._errors import SeisframeError
+from ._animate import write_animation
 from ._figure import DEFAULT_SIZE, save_figure, tidy
 from ._history import plot_history
 from ._ida import plot_ida
@@ -13,7 +14,7 @@ from ._result import Choice, open_result
 from ._shape import plot_shape
 from ._spectrum import plot_spectrum
 
-__all__ = ["KINDS", "PlotOptions", "default_output", "draw", "plot_result"]
+__all__ = ["KINDS", "MOVIE_KINDS", "PlotOptions", "default_output", "draw", "plot_result"]
 
 KINDS = {
     "history": plot_history,
@@ -23,6 +24,9 @@ KINDS = {
     "modes": plot_modes,
 }
 """Plot kind -> the function that draws it from a dataset, options and the file name."""
+
+MOVIE_KINDS = ("animate",)
+"""Kinds written as a movie (GIF or MP4) rather than a figure."""
 
 
 @dataclass(frozen=True)
@@ -43,8 +47,17 @@ class PlotOptions:
         history: every record of the (variant, damping, scale), with their median.
     time : float or None
         shape: the time, s (the nearest stored one); None: that of the largest displacement.
+    times : tuple of float or None
+        shape: several times in one figure, s (each the nearest stored one).
+    frames : int or None
+        shape: this many shapes evenly spaced over the run.
+    trace : str or None
+        shape, animate: draw this node's path over the whole run.
+    every, fps : int, float
+        animate: one frame every `every` stored steps, `fps` frames a second.
     magnify : float or None
-        shape, modes: drawing factor of the displacements; None: automatic.
+        shape, modes, animate: drawing factor of the displacements; None: automatic (shape: true scale
+        for a large motion).
     count : int
         modes: how many modes.
     size : tuple of int
@@ -58,21 +71,26 @@ class PlotOptions:
     choice: Choice = field(default_factory=Choice)
     all_records: bool = False
     time: float | None = None
+    times: tuple | None = None
+    frames: int | None = None
+    trace: str | None = None
+    every: int = 1
+    fps: float = 20.0
     magnify: float | None = None
     count: int = 4
     size: tuple = DEFAULT_SIZE
 
 
 def _check_kind(kind):
-    """Refuse a kind that is not one of `KINDS`."""
-    if kind not in KINDS:
-        raise SeisframeError(f"unknown plot kind '{kind}' (one of {', '.join(KINDS)})")
+    """Refuse a kind that is not one of `KINDS` or `MOVIE_KINDS`."""
+    if kind not in KINDS and kind not in MOVIE_KINDS:
+        raise SeisframeError(f"unknown plot kind '{kind}' (one of {', '.join([*KINDS, *MOVIE_KINDS])})")
 
 
 def default_output(result, kind):
-    """``<result stem>-<kind>.png`` beside the result."""
+    """``<result stem>-<kind>.png`` beside the result (``.gif`` for an animation)."""
     result = Path(result)
-    return result.with_name(f"{result.stem}-{kind}.png")
+    return result.with_name(f"{result.stem}-{kind}.{'gif' if kind in MOVIE_KINDS else 'png'}")
 
 
 def draw(ds, kind, options, name):
@@ -103,9 +121,9 @@ def plot_result(result, kind, output=None, options=None):
     result : str or Path
         A result written by ``seisframe run``.
     kind : str
-        One of `KINDS`.
+        One of `KINDS`, or ``animate`` (a GIF or MP4 of one run).
     output : str or Path, optional
-        The PNG (default: `default_output`).
+        The PNG, SVG or PDF; for ``animate`` the GIF or MP4 (default: `default_output`).
     options : PlotOptions, optional
 
     Returns
@@ -121,10 +139,13 @@ def plot_result(result, kind, output=None, options=None):
     """
     result, options = Path(result), options or PlotOptions()
     _check_kind(kind)
+    output = output if output is not None else default_output(result, kind)
     ds = open_result(result)
     with ds:
         try:
+            if kind in MOVIE_KINDS:
+                return write_animation(ds, options, result.name, output, options.every, options.fps)
             fig = draw(ds, kind, options, result.name)
         except SeisframeError as error:
             raise SeisframeError(f"{result}: {kind}: {error}") from None
-    return save_figure(fig, output if output is not None else default_output(result, kind))
+    return save_figure(fig, output)

@@ -8,7 +8,8 @@ import numpy as np
 from .._errors import SeisframeError
 
 __all__ = ["Geometry", "frame_members", "member_chain", "frame_geometry", "frame_size", "auto_magnification",
-           "draw_frame"]
+           "shape_magnification", "draw_frame", "draw_layout", "draw_curves", "draw_chains", "name_nodes",
+           "frame_limits"]
 
 @dataclass(frozen=True)
 class Geometry:
@@ -26,6 +27,11 @@ class Geometry:
         Nodes on no member of `lines`: drawn as markers.
     complete : bool
         Every member is in `lines` (the result keeps ``nodes = "all"``).
+    chains : list of list of int
+        Node indices of the kept nodes of each member, in order along it, for every member that keeps
+        two or more: straight lines between kept nodes.
+    markers : list of int
+        Nodes on no chain: drawn as markers.
     """
 
     names: list
@@ -33,6 +39,8 @@ class Geometry:
     reference: list
     loose: list
     complete: bool
+    chains: list = ()
+    markers: list = ()
 
 
 def frame_members(ds):
@@ -63,26 +71,32 @@ def member_chain(start, end, elements):
     return [start] + [f"{start}-{end}:{k}" for k in range(1, elements)] + [end]
 
 
-def frame_geometry(ds):
+def frame_geometry(ds, names=None):
     """Which members of a result can be drawn as mesh polylines, which nodes only as markers.
 
     Parameters
     ----------
     ds : xarray.Dataset
+    names : sequence of str, optional
+        The nodes drawn, in order (default: the result's kept nodes, ``node``).
 
     Returns
     -------
     Geometry
     """
-    names = [str(n) for n in ds["node"].values]
+    names = [str(n) for n in (ds["node"].values if names is None else names)]
     where = {n: i for i, n in enumerate(names)}
     members = frame_members(ds)
     chains = [member_chain(*m) for m in members]
     lines = [[where[n] for n in c] for c in chains if all(n in where for n in c)]
+    kept = [[where[n] for n in c if n in where] for c in chains]
+    kept = [c for c in kept if len(c) > 1]
     reference = [(where[a], where[b]) for a, b, _ in members if a in where and b in where]
     on_line = {i for line in lines for i in line}
+    on_chain = {i for chain in kept for i in chain}
     loose = [i for i in range(len(names)) if i not in on_line]
-    return Geometry(names, lines, reference, loose, complete=len(lines) == len(members) and not loose)
+    return Geometry(names, lines, reference, loose, complete=len(lines) == len(members) and not loose,
+                    chains=kept, markers=[i for i in range(len(names)) if i not in on_chain])
 
 
 def frame_size(position):
@@ -122,6 +136,108 @@ def auto_magnification(position, displacement, fraction=0.1):
     if not np.isfinite(largest) or largest == 0.0 or size == 0.0:
         return 1.0
     return fraction * size / largest
+
+
+def shape_magnification(position, displacement, fraction=0.1):
+    """The drawing factor of a deformed shape: true scale (1) when the largest displacement reaches
+    `fraction` of the frame size, else the factor that draws it there (`auto_magnification`).
+
+    Parameters
+    ----------
+    position : ndarray
+        (node, 2) reference positions, m.
+    displacement : ndarray
+        (..., node, 2) displacements, m (at one or more times).
+    fraction : float
+
+    Returns
+    -------
+    float
+        At least 1: a large motion is never shrunk.
+    """
+    flat = np.asarray(displacement, dtype=float).reshape(-1, 2)
+    return max(1.0, auto_magnification(position, flat, fraction))
+
+
+def draw_layout(ax, ds):
+    """The members of the reference configuration, straight and dashed, from the stored mesh layout."""
+    position = dict(zip((str(n) for n in ds["mesh_node"].values),
+                        ds["mesh_node_position"].transpose("mesh_node", "axis").values))
+    for k, (a, b, _) in enumerate(frame_members(ds)):
+        ends = np.array([position[a], position[b]])
+        ax.plot(ends[:, 0], ends[:, 1], "--", color="tab:gray", linewidth=0.9, label="reference" if k == 0 else None)
+
+
+def draw_curves(ax, curves, colours, label=None):
+    """Every element's cubic as a line, one colour a time.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    curves : ndarray
+        (time, element, point, 2) positions, m.
+    colours : sequence
+        One matplotlib colour a time.
+    label : str, optional
+
+    Returns
+    -------
+    matplotlib.collections.LineCollection
+        With gid ``deformed``: its segments are the curves, time by time.
+    """
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import to_rgba
+
+    n_time, n_element = curves.shape[:2]
+    rgba = np.repeat(np.array([to_rgba(c) for c in colours]), n_element, axis=0)
+    lines = LineCollection(list(curves.reshape(n_time * n_element, *curves.shape[2:])), colors=rgba,
+                           linewidths=1.6, label=label, gid="deformed")
+    ax.add_collection(lines)
+    return lines
+
+
+def draw_chains(ax, deformed, geometry, colour, label=None):
+    """Straight lines between the kept nodes along each member, and markers at the nodes on none.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    deformed : ndarray
+        (node, 2) drawn positions, m.
+    geometry : Geometry
+    colour
+        A matplotlib colour.
+    label : str, optional
+    """
+    for k, chain in enumerate(geometry.chains):
+        ax.plot(deformed[chain, 0], deformed[chain, 1], "-", color=colour, linewidth=1.6, marker="o",
+                markersize=3, label=label if k == 0 else None, gid="deformed")
+    if geometry.markers:
+        ax.plot(deformed[geometry.markers, 0], deformed[geometry.markers, 1], "o", color=colour, markersize=5,
+                linestyle="none", label=None if geometry.chains else label, gid="deformed")
+
+
+def name_nodes(ax, deformed, names):
+    """Label the campaign's named nodes (not the interior mesh nodes ``A-B:k``) at their drawn positions."""
+    return [ax.annotate(name, deformed[i], textcoords="offset points", xytext=(4, 4), fontsize=7)
+            for i, name in enumerate(names) if ":" not in name]
+
+
+def frame_limits(*points, margin=0.06):
+    """Axis limits holding every point given, with a margin: ((x0, x1), (y0, y1)), m.
+
+    Parameters
+    ----------
+    *points : ndarray
+        Arrays whose last axis is (x, y), m; NaN ignored.
+    margin : float
+        Of the larger side, on each side.
+    """
+    xy = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 2) for p in points])
+    xy = xy[np.isfinite(xy).all(axis=1)]
+    low, high = xy.min(axis=0), xy.max(axis=0)
+    pad = margin * max(float((high - low).max()), 1e-9)
+    return (low[0] - pad, high[0] + pad), (low[1] - pad, high[1] + pad)
 
 
 def _draw_reference(ax, position, geometry):

@@ -1,4 +1,9 @@
-"""``seisframe plot RESULT shape``: the deformed frame of one run at one time (or of a static result)."""
+"""``seisframe plot RESULT shape``: the deformed frame of one run at one or more times (or of a static result).
+
+With ``[output] shapes = true`` every element is drawn by its own cubic (`seisframe.plots.element_curves`);
+otherwise straight lines join the kept nodes along each member, markers stand for the others. A large
+motion is drawn at true scale, a small one magnified (`shape_magnification`), and the title says which.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -7,47 +12,86 @@ import numpy as np
 
 from .._errors import SeisframeError
 from ._figure import new_figure
-from ._frame import Geometry, auto_magnification, draw_frame, frame_geometry
+from ._frame import (Geometry, draw_chains, draw_curves, draw_layout, frame_geometry, frame_limits, name_nodes,
+                     shape_magnification)
+from ._geometry import element_curves, has_shapes, time_index
 from ._result import RUN_AXES, choose_run
 
-__all__ = ["SHAPE_FRACTION", "Shape", "shape_data", "check_magnify", "plot_shape"]
+__all__ = ["SHAPE_FRACTION", "PARTIAL", "STRAIGHT", "Shape", "shape_data", "check_magnify", "parse_times",
+           "shape_times", "plot_shape"]
 
 SHAPE_FRACTION = 0.1
-"""The automatic magnification draws the largest displacement at this fraction of the frame size."""
+"""A motion whose largest displacement is below this fraction of the frame size is magnified to it;
+a larger one is drawn at true scale."""
 
 PARTIAL = "only some nodes kept: member lines between them are not known, deformed nodes drawn as markers"
+"""The note of a mode-shape plot of a result that keeps only some nodes."""
+
+STRAIGHT = "straight lines between kept nodes"
+"""The note of a shape drawn without the element's cubic."""
+
+CUBIC_HINT = "[output] shapes = true draws the element's cubic"
 
 
 @dataclass(frozen=True)
 class Shape:
-    """The deformed frame a shape plot draws.
+    """The deformed frame a shape plot draws, at one or more times.
 
     Attributes
     ----------
     position : ndarray
-        (node, 2) reference positions, m.
-    displacement : ndarray
-        (node, 2) displacements at `time`, m.
-    time : float or None
-        The stored time nearest the one asked, s (None for a static result).
+        (node, 2) reference positions of the nodes drawn (every mesh node with shapes, else the kept ones), m.
+    displacements : ndarray
+        (time, node, 2) their displacements at `times`, m.
+    times : tuple
+        The stored times drawn, s (``(None,)`` for a static result).
     peak_time : bool
-        `time` is that of the largest displacement (no time was asked).
+        The one time drawn is that of the largest displacement (no time was asked).
     magnify : float
-        Drawing factor of the displacements.
+        Drawing factor of the displacements (1: true scale).
     auto : bool
-        `magnify` is automatic (the largest displacement at `SHAPE_FRACTION` of the frame size).
+        `magnify` is automatic (`shape_magnification`).
     geometry : Geometry
     run : str
+    curves : ndarray or None
+        (time, element, point, 2): every element's cubic as drawn (magnified), m; None without shapes.
+    trace : ndarray or None
+        (time, 2): the drawn path of `trace_node` over the whole run, m.
+    trace_node : str or None
+    static : bool
+        A static result (no time axis: the cubic cannot be stored).
+    index : dict
+        The run: axis name -> index, for ``Dataset.isel``.
     """
 
     position: np.ndarray
-    displacement: np.ndarray
-    time: float | None
+    displacements: np.ndarray
+    times: tuple
     peak_time: bool
     magnify: float
     auto: bool
     geometry: Geometry
     run: str
+    curves: np.ndarray | None = None
+    trace: np.ndarray | None = None
+    trace_node: str | None = None
+    static: bool = False
+    index: dict | None = None
+
+    @property
+    def time(self):
+        """The (last) time drawn, s; None for a static result."""
+        return self.times[-1]
+
+    @property
+    def displacement(self):
+        """(node, 2) displacements at `time`, m."""
+        return self.displacements[-1]
+
+    @property
+    def drawn(self):
+        """(time, node, 2) node positions as drawn: reference + magnify × displacement, m."""
+        return self.position + self.magnify * self.displacements
 
 
 def check_magnify(magnify):
@@ -62,75 +106,237 @@ def check_magnify(magnify):
     return magnify
 
 
-def _time_index(times, time):
-    """The index of the stored time nearest `time` (s), which must be within the result's span."""
-    half = (times[1] - times[0]) / 2 if len(times) > 1 else 0.0
-    if not times[0] - half <= time <= times[-1] + half:
-        raise SeisframeError(f"time {time:g} s is not in the result ({times[0]:g} to {times[-1]:g} s)")
-    return int(np.argmin(np.abs(times - time)))
+def parse_times(text):
+    """Read ``--times 0.1,0.2,...`` (s).
+
+    Returns
+    -------
+    tuple of float or None
+        None for no text.
+    """
+    if text is None:
+        return None
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise SeisframeError(f"--times '{text}': give times in s separated by commas (e.g. 0.1,0.2,0.5)") from None
+    if not values or not all(np.isfinite(values)):
+        raise SeisframeError(f"--times '{text}': give finite times in s separated by commas")
+    return values
 
 
-def _at_time(ds, sub, time):
-    """The displacement (node, axis) at the stored time nearest `time` (default: of the largest displacement)."""
-    if "time" not in sub.dims:
-        if time is not None:
-            raise SeisframeError(f"--time: a {ds.attrs.get('analysis_type', 'static')} result has no time axis")
-        return None, sub
-    times = ds["time"].values
-    if time is None:
-        length = np.hypot(sub.sel(axis="x").values, sub.sel(axis="y").values)  # (time, node)
-        index = int(np.argmax(np.where(np.isfinite(length), length, -1.0).max(axis=1)))
-    else:
-        index = _time_index(times, time)
-    return float(times[index]), sub.isel(time=index)
+def _largest_index(u):
+    """The time index of the largest displacement, (time, node, 2)."""
+    length = np.hypot(u[..., 0], u[..., 1])
+    return int(np.argmax(np.where(np.isfinite(length), length, -1.0).max(axis=1)))
 
 
-def _displacement(ds):
-    """The displacement variable; refuses a result without displacements or node positions."""
+def shape_times(times, u, options):
+    """The indices along ``time`` a shape plot draws: those nearest ``options.times``, ``options.frames``
+    evenly spaced over the run, the one nearest ``options.time``, or that of the largest displacement.
+
+    Parameters
+    ----------
+    times : ndarray
+        The stored times, s.
+    u : ndarray
+        (time, node, 2) displacements, m.
+    options : PlotOptions
+
+    Returns
+    -------
+    list of int
+        Increasing, each once.
+    """
+    if options.times is not None:
+        return sorted({time_index(times, t) for t in options.times})
+    if options.frames is not None:
+        if options.frames < 1:
+            raise SeisframeError(f"--frames {options.frames}: give a positive number of shapes")
+        return sorted({int(i) for i in np.round(np.linspace(0, len(times) - 1, min(options.frames, len(times))))})
+    if options.time is not None:
+        return [time_index(times, options.time)]
+    return [_largest_index(u)]
+
+
+def _asked(options):
+    """The time options given, by flag."""
+    given = {"--time": options.time, "--times": options.times, "--frames": options.frames,
+             "--trace": options.trace}
+    return [flag for flag, value in given.items() if value is not None]
+
+
+def _check_time_options(ds, options):
+    """Refuse more than one of --time, --times, --frames, and any of them (or --trace) for a static result."""
+    asked = [f for f in _asked(options) if f != "--trace"]
+    if len(asked) > 1:
+        raise SeisframeError(f"{', '.join(asked)}: give one of them")
+    if "time" not in ds.dims and _asked(options):
+        raise SeisframeError(f"{_asked(options)[0]}: a {ds.attrs.get('analysis_type', 'static')} result has "
+                             "no time axis")
+
+
+def _source(ds):
+    """The displacement drawn, its node dimension, node names and reference positions (m): every mesh
+    node with shapes, the kept nodes otherwise."""
+    if has_shapes(ds):
+        return (ds["mesh_displacement"], "mesh_node", [str(n) for n in ds["mesh_node"].values],
+                ds["mesh_node_position"].transpose("mesh_node", "axis").values)
     if "displacement" not in ds or "node_position" not in ds.coords:
         raise SeisframeError("needs displacements and node positions (a dynamic result keeping "
                              "displacement, or a static result)")
-    return ds["displacement"]
+    return (ds["displacement"], "node", [str(n) for n in ds["node"].values],
+            ds["node_position"].transpose("node", "axis").values)
 
 
-def shape_data(ds, options):
-    """The deformed frame of one run at one time.
+def _every(u, every, label):
+    """Every `every`-th stored time with a finite displacement (a run that stopped ends there)."""
+    indices = [i for i in range(0, len(u), every) if np.isfinite(u[i]).all()]
+    if not indices:
+        raise SeisframeError(f"the run has no finite displacement ({label})")
+    return indices
+
+
+def _trace(names, position, u, node, magnify):
+    """The drawn path (time, 2) of `node` over the whole run, m: reference + magnify × displacement."""
+    if node not in names:
+        shown = ", ".join(n for n in names if ":" not in n)
+        raise SeisframeError(f"--trace: node '{node}' is not in the result (nodes: {shown}, or a mesh node A-B:k)")
+    path = position[names.index(node)] + magnify * u[:, names.index(node)]
+    return path[np.isfinite(path).all(axis=1)]
+
+
+def shape_data(ds, options, every=None):
+    """The deformed frame of one run at the times the options ask.
 
     Parameters
     ----------
     ds : xarray.Dataset
-        A dynamic result keeping displacements, or a static result.
+        A dynamic result keeping displacements (or shapes), or a static result.
     options : PlotOptions
-        Uses ``choice``, ``time`` (s) and ``magnify``.
+        Uses ``choice``, ``time``, ``times`` or ``frames`` (s), ``magnify`` and ``trace``.
+    every : int, optional
+        Instead of the times of `options`: every `every`-th stored time (an animation's frames).
 
     Returns
     -------
     Shape
     """
-    variable = _displacement(ds)
+    _check_time_options(ds, options)
+    variable, dim, names, position = _source(ds)
     run = choose_run(ds, [d for d in variable.dims if d in RUN_AXES], options.choice, what="the displacement")
-    time, sub = _at_time(ds, variable.isel(run.index).transpose(..., "node", "axis"), options.time)
-    u = sub.transpose("node", "axis").values
-    if not np.isfinite(u).all():
-        raise SeisframeError(f"the run has no finite displacement at t = {time:g} s ({run.label})")
-    position = ds["node_position"].transpose("node", "axis").values
+    u = variable.isel(run.index).transpose(..., dim, "axis").values
+    static = "time" not in variable.dims
+    if static:
+        indices = [None]
+    else:
+        indices = _every(u, every, run.label) if every else shape_times(ds["time"].values, u, options)
+    shown = u[None] if static else u[indices]
+    for k, i in enumerate(indices):
+        if not np.isfinite(shown[k]).all():
+            raise SeisframeError(f"the run has no finite displacement at t = {ds['time'].values[i]:g} s ({run.label})")
     magnify = check_magnify(options.magnify)
-    return Shape(position, u, time, options.time is None and time is not None,
-                 magnify or auto_magnification(position, u, SHAPE_FRACTION), magnify is None,
-                 frame_geometry(ds), run.label)
+    factor = magnify or shape_magnification(position, shown, SHAPE_FRACTION)
+    times = (None,) if static else tuple(float(t) for t in ds["time"].values[indices])
+    return Shape(
+        position=position, displacements=shown, times=times,
+        peak_time=not static and not [f for f in _asked(options) if f != "--trace"], magnify=factor,
+        auto=magnify is None, geometry=frame_geometry(ds, names), run=run.label,
+        curves=element_curves(ds, run.index, indices, factor) if has_shapes(ds) else None,
+        trace=None if options.trace is None else _trace(names, position, u, options.trace, factor),
+        trace_node=options.trace, static=static, index=run.index)
+
+
+def scale_words(s):
+    """How the displacements are drawn: ``true scale`` or ``displacement × m`` (and why)."""
+    if s.magnify == 1.0:
+        return "true scale"
+    auto = f" (auto: the largest is {SHAPE_FRACTION * 100:g} % of the frame size)" if s.auto else ""
+    return f"displacement × {s.magnify:.4g}{auto}"
+
+
+def _when(s):
+    """The time(s) drawn, in words."""
+    if s.time is None:
+        return ""
+    if len(s.times) == 1:
+        return f" at t = {s.time:.4g} s" + (" (largest displacement)" if s.peak_time else "")
+    return f"s at {len(s.times)} times, t = {s.times[0]:.4g} to {s.times[-1]:.4g} s"
+
+
+def note_words(s):
+    """What the figure does not draw by the element's cubic, or an empty string."""
+    if s.curves is not None:
+        return ""
+    return STRAIGHT if s.static else f"{STRAIGHT}; {CUBIC_HINT}"
 
 
 def _title(name, s):
-    """File, time, run, magnification, and a note when only some nodes are kept."""
-    when = "" if s.time is None else f" at t = {s.time:.4g} s" + (" (largest displacement)" if s.peak_time else "")
-    scale = f"displacement × {s.magnify:.4g}"
-    scale += f" (auto: the largest is {SHAPE_FRACTION * 100:g} % of the frame size)" if s.auto else ""
-    note = "" if s.geometry.complete else f"\n{PARTIAL}"
-    return f"{name}: deformed shape{when}\n{s.run}\n{scale}{note}"
+    """File, time(s), run, scale, and how members are drawn."""
+    note = note_words(s)
+    return f"{name}: deformed shape{_when(s)}\n{s.run}\n{scale_words(s)}" + (f"\n{note}" if note else "")
+
+
+def time_colours(times):
+    """One colour a time: blue for one, the viridis colormap over the times for more."""
+    from matplotlib import colormaps
+
+    if len(times) == 1:
+        return ["tab:blue"]
+    t = np.asarray(times, dtype=float)
+    return list(colormaps["viridis"]((t - t[0]) / (t[-1] - t[0])))
+
+
+def draw_shape(ax, s, colours):
+    """The deformed frame of `s`, one colour a time: cubics or straight chains, nodes, the trace.
+
+    Returns
+    -------
+    list of matplotlib artists
+        What changes from one time to the next (for an animation).
+    """
+    label = "deformed" if len(s.times) == 1 else "deformed (colour: t)"
+    drawn = s.drawn
+    if s.curves is not None:
+        artists = [draw_curves(ax, s.curves, colours, label)]
+        for k, colour in enumerate(colours):
+            artists += ax.plot(drawn[k, :, 0], drawn[k, :, 1], "o", color=colour, markersize=2, linestyle="none")
+    else:
+        for k, colour in enumerate(colours):
+            draw_chains(ax, drawn[k], s.geometry, colour, label if k == 0 else None)
+        artists = []
+    if s.trace is not None:
+        ax.plot(s.trace[:, 0], s.trace[:, 1], "-", color="black", linewidth=0.6, alpha=0.7,
+                label=f"path of {s.trace_node}", gid="trace")
+    return artists
+
+
+def frame_axes(ax, s):
+    """Equal axes holding the reference frame, every shape and the trace, m."""
+    (x0, x1), (y0, y1) = frame_limits(s.position, s.drawn, *(() if s.curves is None else (s.curves,)),
+                                      *(() if s.trace is None else (s.trace,)))
+    ax.update_datalim([(x0, y0), (x1, y1)])
+    ax.autoscale_view(tight=True)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+
+
+def _colourbar(fig, ax, times):
+    """A colorbar of t (s) for a sequence of shapes."""
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    mappable = ScalarMappable(Normalize(times[0], times[-1]), colormaps["viridis"])
+    bar = fig.colorbar(mappable, ax=ax, shrink=0.8, label="t (s)")
+    bar.set_ticks(times if len(times) <= 12 else bar.get_ticks())
 
 
 def plot_shape(ds, options, name):
-    """Draw the deformed frame (mesh polylines, or markers where the result keeps only some nodes).
+    """Draw the deformed frame at one or more times: the element's cubic where the result keeps shapes,
+    straight lines between kept nodes otherwise.
 
     Parameters
     ----------
@@ -146,7 +352,12 @@ def plot_shape(ds, options, name):
     s = shape_data(ds, options)
     fig = new_figure(options.size)
     ax = fig.subplots()
-    draw_frame(ax, s.position, s.displacement, s.magnify, s.geometry)
-    ax.legend(fontsize=7, loc="center")
+    draw_layout(ax, ds)
+    draw_shape(ax, s, time_colours(s.times))
+    name_nodes(ax, s.drawn[-1] if len(s.times) == 1 else s.position, s.geometry.names)
+    if len(s.times) > 1:
+        _colourbar(fig, ax, list(s.times))
+    frame_axes(ax, s)
+    ax.legend(fontsize=7, loc="best")
     ax.set_title(_title(name, s), fontsize=9, wrap=True)
     return fig
