@@ -1,4 +1,4 @@
-"""The command line: ``seisframe run | check | summary | study | plot``."""
+"""The command line: ``seisframe run | check | summary | study | plot | init``, ``seisframe --version``."""
 from __future__ import annotations
 
 import sys
@@ -11,6 +11,21 @@ import typer
 from ._errors import SeisframeError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, help="Seismic parametric studies of planar frames.")
+
+
+def _print_version(value: bool):
+    """``--version``: print ``seisframe X.Y.Z`` and leave."""
+    if value:
+        from . import __version__
+
+        typer.echo(f"seisframe {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(version: bool = typer.Option(False, "--version", callback=_print_version, is_eager=True,
+                                          help="Print seisframe's version and exit.")):
+    """Seismic parametric studies of planar frames."""
 
 
 def _fail(error: SeisframeError):
@@ -131,8 +146,10 @@ def run(
 
 @app.command()
 def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")):
-    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies."""
-    from .campaign import prepare_variant, read_inputs
+    """Validate a campaign file and its records; print the model: nodes, elements, coordinates, frequencies,
+    and the target spectrum at each variant's scaling period."""
+    from .campaign import prepare_variant, read_inputs, warn_target_coverage
+    from .campaign._plan import target_heading, target_line
     from .config import load_campaign
     from .records import pga
     from .solvers import critical_step
@@ -147,8 +164,13 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
         for record in records:
             typer.echo(f"record {record.name}: {record.npts} points of {record.dt:g} s, PGA {pga(record):.4g} m/s^2"
                        f" ({record.metadata.get('event', '')})")
-        if cf.campaign.analysis.type == "dynamic":
+        dynamic = cf.campaign.analysis.type == "dynamic"
+        if dynamic:
             typer.echo(_run_plan(cf, records))
+        targeted = dynamic and records and cf.target is not None
+        if targeted:
+            typer.echo(target_heading(cf))
+        prepared = []
         for i, cv in enumerate(cf.variants):
             v = prepare_variant(cv)
             m = v.model
@@ -160,10 +182,35 @@ def check(campaign: Path = typer.Argument(..., help="The campaign file (TOML).")
             hz = v.omega[: cv.analysis.modes] / (2 * np.pi)
             typer.echo("  frequencies (Hz): " + " ".join(f"{f:.4g}" for f in hz)
                        + (f"  [{v.rigid} rigid-body mode(s)]" if v.rigid else ""))
+            typer.echo(_modal_table(v, cv.analysis.modes))
             dt_cr = critical_step(m, cv.analysis.formulation, v.initial)
             typer.echo(f"  critical central-difference step (undamped): {dt_cr:.3g} s")
+            if targeted:
+                typer.echo(target_line(cf, v, i))
+            prepared.append(v)
+        if targeted:
+            warn_target_coverage(cf, prepared)
     except SeisframeError as error:
         _fail(error)
+
+
+def _modal_table(variant, n_modes) -> str:
+    """The modes as `check` prints them: period, frequency, Γ and effective mass (% of the frame's) along x and y."""
+    from .campaign import participation
+
+    factor, mass, participating = participation(variant, n_modes)
+    total = variant.model.total_mass
+    lines = ["  mode  period (s)  freq (Hz)   Γx        Γy        Mx* (%)  cum.   My* (%)  cum."]
+    cumulative = np.nancumsum(mass, axis=0) / total * 100
+    for m in range(min(n_modes, len(variant.omega))):
+        w = variant.omega[m]
+        period = f"{2 * np.pi / w:10.4g}" if w > 0 else "     rigid"
+        lines.append(f"  {m + 1:4d}  {period}  {w / (2 * np.pi):9.4g}  {factor[m, 0]:8.3g}  {factor[m, 1]:8.3g}  "
+                     f"{mass[m, 0] / total * 100:7.2f} {cumulative[m, 0]:6.1f}  {mass[m, 1] / total * 100:7.2f} "
+                     f"{cumulative[m, 1]:6.1f}")
+    lines.append(f"  frame mass {total:.5g} kg; every mode together moves {participating[0] / total * 100:.1f} % (x), "
+                 f"{participating[1] / total * 100:.1f} % (y) of it (the rest sits on the supports)")
+    return "\n".join(lines)
 
 
 _LIMITS = {
@@ -210,15 +257,15 @@ def summary(result: Path = typer.Argument(..., help="A result file written by se
 @app.command()
 def plot(
     result: Path = typer.Argument(..., help="A result file written by seisframe run."),
-    kind: str = typer.Argument(..., help="history | ida | spectrum | shape | modes | animate."),
+    kind: str = typer.Argument(..., help="history | ida | fragility | spectrum | shape | modes | animate."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="The figure, .png, .svg or .pdf by its name; animate: .gif or .mp4 (default: <result stem>-<kind>.png, .gif, beside it)."),
-    quantity: str = typer.Option("displacement", "--quantity", help="history, ida: displacement | velocity | acceleration | reaction."),
-    node: Optional[str] = typer.Option(None, "--node", help="history, ida: the node (default: the largest peak)."),
+    quantity: str = typer.Option("displacement", "--quantity", help="history, ida, fragility: displacement | velocity | acceleration | reaction (ida, fragility: any peak_* of the result)."),
+    node: Optional[str] = typer.Option(None, "--node", help="history, ida, fragility: the node (default: the largest peak)."),
     support: Optional[str] = typer.Option(None, "--support", help="history, ida of reaction: the support (default: the largest peak)."),
     axis: str = typer.Option("x", "--axis", help="history, ida: the component, x | y."),
     variant: Optional[int] = typer.Option(None, "--variant", help="The variant index (default 0)."),
     damping: Optional[float] = typer.Option(None, "--damping", help="The damping ratio, as in the result (default the first)."),
-    scale: Optional[float] = typer.Option(None, "--scale", help="history, shape: the scale's value, e.g. the target PGA (default the first)."),
+    scale: Optional[float] = typer.Option(None, "--scale", help="history, shape, spectrum: the scale's value, e.g. the target PGA (default the first)."),
     record: Optional[str] = typer.Option(None, "--record", help="history, shape: the record, a name or an index (default the first)."),
     all_records: bool = typer.Option(False, "--all-records", help="history: every record (thin) and their median."),
     time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),
@@ -229,9 +276,12 @@ def plot(
     fps: float = typer.Option(20.0, "--fps", min=0.1, help="animate: frames a second."),
     magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes, animate: the drawing factor, 1 = true scale (default shape: true scale, or the largest displacement at 10 % of the frame when smaller; modes 15 %)."),
     count: int = typer.Option(4, "--count", help="modes: how many modes."),
+    measure: str = typer.Option("auto", "--measure", help="ida, fragility: the intensity measure, auto (the scale's kind) | pga | pgv | pgd | arias_intensity | cav | sa | sa_t1."),
+    limit: Optional[float] = typer.Option(None, "--limit", help="fragility: the limit of the peak response, in its units."),
+    method: str = typer.Option("stripes", "--method", help="fragility: stripes (binomial counts per level) | ida (each record's capacity)."),
     size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
 ):
-    """Plot a result: a response history, IDA curves, the records' spectra, the deformed shape, the mode shapes, or an animation of a run."""
+    """Plot a result: a response history, IDA curves, a fragility curve, the records' spectra, the deformed shape, the mode shapes, or an animation of a run."""
     from .plots import Choice, PlotOptions, parse_size, parse_times, plot_result
 
     try:
@@ -239,7 +289,7 @@ def plot(
             quantity=quantity, node=node, support=support, axis=axis, all_records=all_records, time=time,
             times=parse_times(times), frames=frames, trace=trace, every=every, fps=fps,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
-            count=count, size=parse_size(size))
+            count=count, size=parse_size(size), measure=measure, limit=limit, method=method)
         written = plot_result(result, kind, output, options)
     except SeisframeError as error:
         _fail(error)
@@ -291,6 +341,21 @@ def study(
         typer.echo(f"  pareto: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
                    f"elements={row['elements']}: {row['seconds_per_run'] * 1e3:.3g} ms a run, "
                    f"peak error {row['error_peak_displacement']:.2g}")
+
+
+@app.command()
+def init(
+    file: Path = typer.Argument(Path("campaign.toml"), help="The campaign file to write."),
+    force: bool = typer.Option(False, "--force", help="Overwrite FILE if it exists."),
+):
+    """Write a commented starting campaign: the portal frame under two records shipped in data/records."""
+    from ._init_template import write_starting_campaign
+
+    try:
+        written = write_starting_campaign(file, force=force)
+    except SeisframeError as error:
+        _fail(error)
+    typer.echo(f"wrote {written}; next: seisframe check {written} && seisframe run {written}")
 
 
 def _one_line_warnings(show):

@@ -126,6 +126,11 @@ MEASURES = {
 
 VARIABLES = {  # name: (units, long name) of every other variable of a result
     "frequency": ("Hz", "natural frequency about the initial state (0: rigid-body mode)"),
+    "natural_period": ("s", "natural period about the initial state (NaN: rigid-body mode)"),
+    "participation_factor": ("1", "modal participation factor of the stored mode shape in a ground motion along the axis"),
+    "effective_modal_mass": ("kg", "effective modal mass in a ground motion along the axis"),
+    "participating_mass": ("kg", "sum over every mode of the effective modal masses: the mass the ground moves through the frame"),
+    "total_mass": ("kg", "mass of the frame: members and lumped masses"),
     "mode_shape": ("1", "mode shape, largest position component 1"),
     "rigid_modes": ("1", "number of rigid-body (zero-frequency) modes"),
     "static_displacement": ("m", "static displacement under gravity and loads"),
@@ -137,6 +142,10 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "scale_factor": ("1", "factor applied to the record"),
     "ground_acceleration": ("m/s^2", "scaled ground acceleration (variant 0's factor)"),
     "spectrum": ("m/s^2", "5 %-damped pseudo-spectral acceleration of the unscaled input"),
+    "target_spectrum": ("m/s^2", "target 5 %-damped pseudo-spectral acceleration ([scale] target)"),
+    "target_period": ("s", "period of the target spectrum (the file's times [scale] time)"),
+    "scale_period": ("s", "period T of the Sa(T, 5 %) scaling: [scale] period, or the variant's first-mode period"),
+    "target_at_scale_period": ("m/s^2", "target spectrum at the scaling period (log-log interpolation; NaN outside it)"),
     "status": ("1", "run status: ok, diverged or failed"),
     "run_key": ("1", "fingerprint of what the run depends on (model, damping, record, scale, analysis)"),
     "newton_iterations": ("1", "most Newton updates a step of the run took (ancf newmark and hht; 0 elsewhere)"),

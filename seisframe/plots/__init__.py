@@ -1,10 +1,11 @@
 """Plots of a result dataset: `seisframe plot RESULT KIND`.
 
 Kinds: ``history`` (a response history with the input beneath), ``ida`` (incremental dynamic analysis
-curves), ``spectrum`` (the records' stored spectra), ``shape`` (the deformed frame at one or more
-times, by the element's cubic where the result keeps shapes), ``modes`` (the mode shapes of a modal
-result), ``animate`` (a GIF or MP4 of one run). `deformed_shape` gives the element's cubic at a time
-as positions, for notebooks. matplotlib is imported only when drawing, and only its
+curves, against the intensity measure), ``fragility`` (a fitted lognormal fragility), ``spectrum`` (the
+spectra of the scaled inputs against the target), ``shape`` (the deformed frame at one or more times,
+by the element's cubic where the result keeps shapes), ``modes`` (the mode shapes of a modal result),
+``animate`` (a GIF or MP4 of one run). `deformed_shape` gives the element's cubic at a time as
+positions, for notebooks. matplotlib is imported only when drawing, and only its
 ``Figure`` with the Agg canvas (no pyplot); every PNG is written atomically.
 """
 from ._animate import Animation, animation_data, write_animation
@@ -14,11 +15,12 @@ from ._frame import (Geometry, auto_magnification, frame_geometry, frame_members
                      shape_magnification)
 from ._geometry import deformed_shape, element_curves, element_length, has_shapes, hermite_curve
 from ._history import History, history_data, plot_history
+from ._fragility import fragility_data, plot_fragility
 from ._ida import PERCENTILES, IdaCurves, ida_curves, plot_ida, stopped_percentile
 from ._modes import MODE_FRACTION, modes_shown, plot_modes
 from ._result import QUANTITIES, Choice, open_result, run_label
 from ._shape import SHAPE_FRACTION, STRAIGHT, Shape, parse_times, plot_shape, shape_data
-from ._spectrum import first_period, plot_spectrum
+from ._spectrum import SpectrumData, first_period, plot_spectrum, spectrum_data
 
 __all__ = [
     "Animation", "animation_data", "write_animation",
@@ -28,9 +30,10 @@ __all__ = [
     "shape_magnification",
     "deformed_shape", "element_curves", "element_length", "has_shapes", "hermite_curve",
     "History", "history_data", "plot_history",
+    "fragility_data", "plot_fragility",
     "PERCENTILES", "IdaCurves", "ida_curves", "plot_ida", "stopped_percentile",
     "MODE_FRACTION", "modes_shown", "plot_modes",
     "QUANTITIES", "Choice", "open_result", "run_label",
     "SHAPE_FRACTION", "STRAIGHT", "Shape", "parse_times", "plot_shape", "shape_data",
-    "first_period", "plot_spectrum",
+    "SpectrumData", "first_period", "plot_spectrum", "spectrum_data",
 ]

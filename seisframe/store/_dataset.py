@@ -93,6 +93,14 @@ def _base(frame: FrameInfo) -> xr.Dataset:
         **_layout_coords(frame.layout),
     }, attrs=_attrs(frame))
     ds["frequency"] = (("variant", "mode"), frame.frequency, attributes("frequency"))
+    with np.errstate(divide="ignore"):
+        period = np.where(frame.frequency > 0, 1.0 / frame.frequency, np.nan)
+    ds["natural_period"] = (("variant", "mode"), period, attributes("natural_period"))
+    ds["participation_factor"] = (("variant", "mode", "axis"), frame.participation_factor,
+                                  attributes("participation_factor"))
+    ds["effective_modal_mass"] = (("variant", "mode", "axis"), frame.effective_mass, attributes("effective_modal_mass"))
+    ds["participating_mass"] = (("variant", "axis"), frame.participating_mass, attributes("participating_mass"))
+    ds["total_mass"] = (("variant",), frame.total_mass, attributes("total_mass"))
     return ds
 
 
@@ -156,6 +164,22 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
         ds["scale_factor"] = (("variant", "scale", "record"), result.scale_factor, attributes("scale_factor"))
         ds.attrs["record_processing"] = result.processing
         ds = _intensity(ds, result)
+        ds = _target(ds, result)
+    return ds
+
+
+def _target(ds, result: DynamicResult):
+    """The scaling period of ``[scale] sa`` and the target spectrum of ``[scale] target``, where given."""
+    if result.scale_period is not None:
+        ds["scale_period"] = (("variant",), result.scale_period, attributes("scale_period"))
+    if result.target_spectrum is None:
+        return ds
+    ds = ds.assign_coords(target_period=("target_period", result.target_period, attributes("target_period")))
+    ds["target_spectrum"] = (("target_period",), result.target_spectrum,
+                             {**attributes("target_spectrum"), "file": result.target_file})
+    if result.target_at_scale_period is not None:
+        ds["target_at_scale_period"] = (("variant",), result.target_at_scale_period,
+                                        attributes("target_at_scale_period"))
     return ds
 
 

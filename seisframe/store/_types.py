@@ -123,6 +123,14 @@ class FrameInfo:
     frequency : ndarray (variant, mode)
         Natural frequencies about the initial state, Hz (NaN past the last mode).
     layout : MeshLayout
+    participation_factor : ndarray (variant, mode, 2)
+        Γ of each mode (for the stored mode shape) in a ground motion along x and y, 1.
+    effective_mass : ndarray (variant, mode, 2)
+        Effective modal mass along x and y, kg.
+    participating_mass : ndarray (variant, 2)
+        Σ of the effective masses over every mode, kg.
+    total_mass : ndarray (variant,)
+        Mass of the frame, kg.
     """
 
     kind: str
@@ -134,6 +142,10 @@ class FrameInfo:
     node_position: np.ndarray
     frequency: np.ndarray
     layout: MeshLayout
+    participation_factor: np.ndarray
+    effective_mass: np.ndarray
+    participating_mass: np.ndarray
+    total_mass: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -236,6 +248,14 @@ class DynamicResult:
         5 %-damped pseudo-spectral acceleration of the unscaled inputs, m/s^2.
     periods : ndarray (period,)
         s.
+    scale_period : ndarray (variant,) or None
+        The period of the Sa scaling, s (``[scale] sa`` only).
+    target_period, target_spectrum : ndarray (target_period,) or None
+        The target spectrum of ``[scale] target``: periods (s, times ``[scale] time``) and Sa, m/s^2.
+    target_file : str
+        The target's file name ("" without one).
+    target_at_scale_period : ndarray (variant,) or None
+        The target at the scaling period, m/s^2 (NaN outside the target).
     """
 
     frame: FrameInfo
@@ -266,6 +286,11 @@ class DynamicResult:
     applied_measures: dict = field(default_factory=dict)
     spectrum: np.ndarray | None = None
     periods: np.ndarray | None = None
+    scale_period: np.ndarray | None = None
+    target_period: np.ndarray | None = None
+    target_spectrum: np.ndarray | None = None
+    target_file: str = ""
+    target_at_scale_period: np.ndarray | None = None
 
     @property
     def n_variants(self) -> int:
