@@ -262,6 +262,7 @@ def plot(
     quantity: str = typer.Option("displacement", "--quantity", help="history, ida, fragility: displacement | velocity | acceleration | reaction (ida, fragility: any peak_* of the result)."),
     node: Optional[str] = typer.Option(None, "--node", help="history, ida, fragility: the node (default: the largest peak)."),
     support: Optional[str] = typer.Option(None, "--support", help="history, ida of reaction: the support (default: the largest peak)."),
+    drift: Optional[str] = typer.Option(None, "--drift", help="history, ida, fragility of drift_ratio: the pair, upper-lower (default: history the largest peak, ida and fragility the largest over the pairs)."),
     axis: str = typer.Option("x", "--axis", help="history, ida: the component, x | y."),
     variant: Optional[int] = typer.Option(None, "--variant", help="The variant index (default 0)."),
     damping: Optional[float] = typer.Option(None, "--damping", help="The damping ratio, as in the result (default the first)."),
@@ -286,7 +287,7 @@ def plot(
 
     try:
         options = PlotOptions(
-            quantity=quantity, node=node, support=support, axis=axis, all_records=all_records, time=time,
+            quantity=quantity, node=node, support=support, drift=drift, axis=axis, all_records=all_records, time=time,
             times=parse_times(times), frames=frames, trace=trace, every=every, fps=fps,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
             count=count, size=parse_size(size), measure=measure, limit=limit, method=method)

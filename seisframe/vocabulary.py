@@ -78,7 +78,8 @@ OUTPUTS = {q.name: q for q in (
 HISTORIES = {**QUANTITIES, **OUTPUTS}
 """Every history a result may hold."""
 
-HISTORY_QUANTITIES = tuple(QUANTITIES)
+HISTORY_QUANTITIES = (*QUANTITIES, "drift_ratio")
+"""The histories a history plot draws: every quantity and the drift ratio."""
 
 SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
     "factor": ("1", "scale factor"),

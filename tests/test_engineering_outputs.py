@@ -226,3 +226,26 @@ def test_an_ida_of_drift_reads_the_largest_storey_drift(shaken):
     one = ida_curves(shaken, "peak_drift_ratio", variant=0, damping=0.05, select={"drift": "C-D"})
     np.testing.assert_array_equal(one.peak.values, shaken.peak_drift_ratio.isel(variant=0).sel(
         damping=0.05, drift="C-D").transpose(*one.peak.dims).values)
+
+
+def test_history_plots_of_base_shear_and_drift_draw_the_stored_histories(shaken, tmp_path):
+    """A history of the base shear (no location) and of a drift pair, chosen by --drift or the largest
+    peak, draws the stored values; --node on a drift ratio is one line naming --drift."""
+    from seisframe.plots import Choice, PlotOptions, history_data
+
+    choice = Choice(scale=1.0)
+    h = history_data(shaken, PlotOptions(quantity="base_shear", choice=choice))
+    np.testing.assert_array_equal(h.values[0], shaken.base_shear.isel(variant=0, damping=0).sel(scale=1.0).isel(record=0))
+    h = history_data(shaken, PlotOptions(quantity="drift_ratio", drift="C-D", choice=choice))
+    np.testing.assert_array_equal(h.values[0], shaken.drift_ratio.isel(variant=0, damping=0, record=0).sel(
+        scale=1.0, drift="C-D"))
+    largest = str(shaken.peak_drift_ratio.isel(variant=0, damping=0, record=0).sel(scale=1.0).idxmax("drift").values)
+    assert history_data(shaken, PlotOptions(quantity="drift_ratio", choice=choice)).where.startswith(f"drift {largest}")
+    path = tmp_path / "r.nc"
+    shaken.to_netcdf(path)
+    done = run_cli("plot", path, "history", "--quantity", "drift_ratio", "--node", "B", "-o", tmp_path / "x.png")
+    assert done.exit_code == 1 and "use --drift" in done.output and not (tmp_path / "x.png").exists()
+    done = run_cli("plot", path, "ida", "--quantity", "peak_drift_ratio", "--drift", "B-A", "-o", tmp_path / "i.png")
+    assert done.exit_code == 0 and (tmp_path / "i.png").exists(), done.output
+    done = run_cli("summary", path)
+    assert done.exit_code == 0 and "peak_base_shear (N" in done.output and "peak_dynamic_drift_ratio" in done.output

@@ -75,6 +75,7 @@ class PlotOptions:
     quantity: str = "displacement"
     node: str | None = None
     support: str | None = None
+    drift: str | None = None
     axis: str = "x"
     choice: Choice = field(default_factory=Choice)
     all_records: bool = False

@@ -100,10 +100,17 @@ def history_data(ds, options):
     """
     variable = history_variable(ds, options.quantity)
     run = choose_run(ds, _run_dims(variable, options), options.choice, what=f"the {options.quantity}")
-    axis = choose_axis(ds, options.axis)
-    sub = variable.isel(run.index).sel(axis=axis)
-    dim, name, chosen = choose_location(sub, options.node, options.support, peaks=np.abs(sub).max("time"))
-    values = np.atleast_2d(sub.sel({dim: name}).transpose(..., "time").values)
+    sub = variable.isel(run.index)
+    axis = choose_axis(ds, options.axis) if "axis" in sub.dims else ""
+    if axis:
+        sub = sub.sel(axis=axis)
+    if {"node", "support", "drift"} & set(sub.dims):
+        dim, name, chosen = choose_location(sub, options.node, options.support, peaks=np.abs(sub).max("time"),
+                                            drift=options.drift)
+        sub, where = sub.sel({dim: name}), f"{dim} {name}" + ("" if chosen else f" (largest peak{' ' + axis if axis else ''})")
+    else:
+        where = "the supports"  # base shear
+    values = np.atleast_2d(sub.transpose(..., "time").values)
     names = [str(r) for r in ds["record"].values] if options.all_records else []
     envelope = _envelope(values) if options.all_records else None
     return History(
@@ -113,7 +120,7 @@ def history_data(ds, options):
         ground=_ground(ds, run.index, options.all_records),
         quantity=options.quantity, long_name=variable.attrs.get("long_name", options.quantity),
         units=variable.attrs.get("units", ""), axis=axis,
-        where=f"{dim} {name}" + ("" if chosen else f" (largest peak {axis})"),
+        where=where,
         run=run.label + (", every record" if options.all_records else ""))
 
 
@@ -141,7 +148,8 @@ def _draw_response(ax, h):
                         label="16-84 %")
         ax.plot(h.time, h.median, label=f"median of |value|, {len(h.names)} records", **BOLD)
     magnitude = "|" if h.median is not None else ""
-    ax.set_ylabel(f"{magnitude}{h.long_name}, {h.axis}{magnitude} ({h.units})")
+    name = h.long_name if len(h.long_name) <= 40 else h.quantity.replace("_", " ")
+    ax.set_ylabel(f"{magnitude}{name}{', ' + h.axis if h.axis else ''}{magnitude} ({h.units})")
     ax.grid(True, linewidth=0.3, alpha=0.5)
     ax.legend(fontsize=7, loc="upper left")
 
@@ -179,5 +187,5 @@ def plot_history(ds, options, name):
         _draw_ground(bottom, h)
     _draw_response(ax, h)
     bottom.set_xlabel("time (s)")
-    ax.set_title(f"{name}: {h.quantity} ({h.axis}) at {h.where}\n{h.run}", fontsize=9, wrap=True)
+    ax.set_title(f"{name}: {h.quantity}{f' ({h.axis})' if h.axis else ''} at {h.where}\n{h.run}", fontsize=9, wrap=True)
     return fig

@@ -111,7 +111,10 @@ def curve_selection(ds, options, what):
         arguments["axis"] = choose_axis(ds, options.axis)
         sub = sub.sel(axis=arguments["axis"])
     where = ""
-    if "node" in sub.dims or "support" in sub.dims:
+    if "drift" in sub.dims and options.drift is not None:
+        arguments["select"] = {"drift": choose_location(sub, drift=options.drift)[1]}
+        where = f"drift {options.drift}"
+    elif "node" in sub.dims or "support" in sub.dims:
         status = ds["status"].isel(run.index).astype(str)
         dim, name, chosen = choose_location(sub, options.node, options.support, peaks=sub.where(status == OK))
         arguments[dim] = name

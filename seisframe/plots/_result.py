@@ -239,14 +239,14 @@ def _largest(peaks, dim):
     return str(peaks[dim].values[int(np.argmax(values))])
 
 
-def choose_location(variable, node=None, support=None, peaks=None):
-    """The node (or support, for a reaction) to plot.
+def choose_location(variable, node=None, support=None, peaks=None, drift=None):
+    """The node (or support, for a reaction; or drift pair, for a drift ratio) to plot.
 
     Parameters
     ----------
     variable : xarray.DataArray
-        The quantity, with a ``node`` or a ``support`` dimension.
-    node, support : str, optional
+        The quantity, with a ``node``, ``support`` or ``drift`` dimension.
+    node, support, drift : str, optional
         The user's choice; without one, the entry where `peaks` is largest.
     peaks : xarray.DataArray, optional
         Absolute values over the location dimension (and others, reduced by max); default `variable`.
@@ -254,16 +254,18 @@ def choose_location(variable, node=None, support=None, peaks=None):
     Returns
     -------
     dim : str
-        ``node`` or ``support``.
+        ``node``, ``support`` or ``drift``.
     name : str
     chosen : bool
         Whether the user named it (False: the largest peak).
     """
-    dim = "support" if "support" in variable.dims else "node"
-    given, other = (support, node) if dim == "support" else (node, support)
-    if other is not None:
-        flag = "--node" if dim == "support" else "--support"
-        raise SeisframeError(f"{flag}: {variable.name} is at a {dim}; use --{dim}")
+    dim = next(d for d in ("support", "drift", "node") if d in variable.dims or d == "node")
+    given = {"node": node, "support": support, "drift": drift}
+    for other, value in given.items():
+        if other != dim and value is not None:
+            where = "drift pair" if dim == "drift" else dim
+            raise SeisframeError(f"--{other}: {variable.name} is at a {where}; use --{dim}")
+    given = given[dim]
     names = [str(n) for n in variable[dim].values]
     if given is None:
         return dim, _largest(variable if peaks is None else peaks, dim), False

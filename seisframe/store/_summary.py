@@ -77,9 +77,9 @@ def _peak_table(peak: xr.DataArray):
         peak = peak.median("record", skipna=True)
     columns = [d for d in peak.dims if d in ("node", "support", "axis", "drift")]
     rows = [d for d in peak.dims if d not in columns]
-    if not columns:
-        peak = peak.expand_dims(at=[peak.name])
-        columns = ["at"]
+    if not columns:  # a scalar (base shear): one column, named by the quantity
+        peak = peak.expand_dims(quantity=[str(peak.name)])
+        columns = ["quantity"]
     table = peak.stack(run=rows, at=columns) if rows else peak.stack(at=columns).expand_dims(run=[0])
     return table.transpose("run", "at").to_pandas()
 
