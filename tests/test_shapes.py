@@ -218,6 +218,25 @@ def test_an_animation_has_one_frame_per_stored_step_asked(results, tmp_path):
     assert not list(tmp_path.glob("*.tmp*"))
 
 
+def test_an_mp4_has_one_frame_per_stored_step_asked(results, tmp_path):
+    """ffmpeg writes it (.ci/run installs Debian's ffmpeg; without it this fails, it does not skip) and
+    ffprobe, decoding every frame, counts them."""
+    import shutil
+    import subprocess
+
+    assert shutil.which("ffmpeg") and shutil.which("ffprobe"), "install ffmpeg (Debian: apt-get install ffmpeg)"
+    movie = tmp_path / "run.mp4"
+    done = run_cli("plot", results["pendulum"], "animate", "-o", movie, "--every", "4", "--size", "320x240")
+    assert done.exit_code == 0, done.output
+    count = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=nb_read_frames,width,height", "-of", "csv=p=0", str(movie)],
+                           capture_output=True, text=True, check=True).stdout.strip()
+    with xr.open_dataset(results["pendulum"]) as ds:
+        expected = len(range(0, ds.sizes["time"], 4))
+    assert count == f"320,240,{expected}"
+    assert not list(tmp_path.glob("*.tmp*"))
+
+
 @pytest.mark.parametrize("args, expected", [
     (("animate", "-o", "run.mp4"), "writing MP4 needs ffmpeg on PATH"),
     (("animate", "-o", "run.avi"), "writes GIF or MP4 files"),

@@ -212,7 +212,7 @@ class DynamicPlan:
             frame=info, records=[RecordInfo.of(r, d) for r, d in zip(self.records, self.directions)], dt=self.dt, every=self.every,
             n_steps=self.n_steps, recording=self.recording, histories=self.histories,
             supports=list(self.variants[0].model.support_names), damping_values=list(self.damping_values),
-            damping_kind="zeta" if (c.damping and c.damping.zeta) else "explicit", scale_kind=c.scale.kind,
+            damping_kind="explicit" if (c.damping and c.damping.zeta is None) else "zeta", scale_kind=c.scale.kind,
             scale_values=list(c.scale.values), scale_factor=self.factors,
             rayleigh_alpha=self.rayleigh[..., 0], rayleigh_beta=self.rayleigh[..., 1],
             critical_step=self.critical_step, damping_ratio=self.damping_ratio,
