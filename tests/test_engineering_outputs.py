@@ -249,3 +249,20 @@ def test_history_plots_of_base_shear_and_drift_draw_the_stored_histories(shaken,
     assert done.exit_code == 0 and (tmp_path / "i.png").exists(), done.output
     done = run_cli("summary", path)
     assert done.exit_code == 0 and "peak_base_shear (N" in done.output and "peak_dynamic_drift_ratio" in done.output
+
+
+def test_the_history_legend_sits_across_from_the_peak(shaken):
+    """The legend of a one-run history is in the corner across from its largest value, so it never
+    hides the peak's marker: the marker lies outside the legend's box."""
+    from seisframe.plots import PlotOptions, draw
+
+    spiked = shaken.copy(deep=True)  # a peak where a fixed upper-left legend would sit on it
+    spiked["base_shear"][..., 30] = 10 * float(np.abs(shaken.base_shear).max())
+    for ds, quantity in ((shaken, "displacement"), (shaken, "drift_ratio"), (spiked, "base_shear")):
+        fig = draw(ds, "history", PlotOptions(quantity=quantity), "r.nc")
+        ax = fig.axes[0]
+        fig.canvas.draw()
+        marker = next(line for line in ax.lines if line.get_marker() == "o")
+        x, y = ax.transData.transform(np.asarray(marker.get_xydata(), dtype=float))[0]
+        box = ax.get_legend().get_window_extent()
+        assert not (box.x0 <= x <= box.x1 and box.y0 <= y <= box.y1), quantity

@@ -132,14 +132,26 @@ def _peak_label(time, values, units):
     return i, f"largest |value|: {values[i]:.4g} {units} at t = {time[i]:.4g} s"
 
 
+def legend_corner(time, values, i):
+    """The corner of the axes across from the peak at index i (its time and sign), where the legend
+    cannot hide its marker: ``"lower right"`` for a positive peak in the first half of the run..."""
+    if i is None:
+        return "upper left"
+    span = np.nanmax(time) - np.nanmin(time)
+    late = span > 0 and time[i] - np.nanmin(time) > 0.5 * span
+    return f"{'lower' if values[i] >= 0 else 'upper'} {'left' if late else 'right'}"
+
+
 def _draw_response(ax, h):
     """The response: one line and its peak, or |value| of every record thin and their envelope (median
     bold, 16-84 % shaded)."""
+    corner = "upper left"
     if h.median is None:
         ax.plot(h.time, h.values[0], color="tab:blue", linewidth=1.0, label=h.quantity)
         i, label = _peak_label(h.time, h.values[0], h.units)
         if i is not None:
             ax.plot(h.time[i], h.values[0][i], "o", color="tab:red", markersize=5, label=label)
+        corner = legend_corner(h.time, h.values[0], i)
     else:
         named = len(h.names) <= LEGEND_LIMIT
         for line, record in zip(h.values, h.names):
@@ -151,7 +163,7 @@ def _draw_response(ax, h):
     name = h.long_name if len(h.long_name) <= 40 else h.quantity.replace("_", " ")
     ax.set_ylabel(f"{magnitude}{name}{', ' + h.axis if h.axis else ''}{magnitude} ({h.units})")
     ax.grid(True, linewidth=0.3, alpha=0.5)
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=7, loc=corner)
 
 
 def _draw_ground(ax, h):
