@@ -3,7 +3,9 @@ command line's options from the Typer app.
 
 A variable of a result is named, dimensioned and labelled in `seisframe.vocabulary`; its row here says
 along which dimensions and when it is present (`DYNAMIC`, `STATIC`, `MODAL`: one place to add a row;
-the rows of the quantities, their peaks and the intensity measures follow from the vocabulary). The
+the rows of the histories (`HISTORIES`: the quantities, drifts and shapes), their peaks and the
+intensity measures follow from the vocabulary, and a new history needs only its `ASKED_BY` entry).
+The command tables follow from the Typer app: a new command or option needs no edit here. The
 docs hold each generated part between ``<!-- BEGIN GENERATED id -->`` and ``<!-- END GENERATED id -->``;
 ``python -m seisframe._docs`` rewrites them, ``python -m seisframe._docs --check`` says which are stale
 (``tests/test_docs.py`` fails on a stale one).
@@ -15,10 +17,10 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from .vocabulary import DIAGNOSTICS, MEASURES, QUANTITIES, RUN_DIMS, attributes, peak_name
+from .vocabulary import DIAGNOSTICS, HISTORIES, MEASURES, QUANTITIES, RUN_DIMS, attributes, history_dims, peak_names
 
 __all__ = [
-    "Row", "Coordinate", "DYNAMIC", "STATIC", "MODAL", "COORDINATES", "ATTRIBUTES", "DOCS", "generated",
+    "Row", "Coordinate", "ASKED_BY", "MODES", "DYNAMIC", "STATIC", "MODAL", "COORDINATES", "ATTRIBUTES", "DOCS", "generated",
     "stale", "rewrite", "variable_table", "coordinate_table", "attribute_table", "command_tables", "click_app",
 ]
 
@@ -66,15 +68,37 @@ class Coordinate:
 
 RUN = RUN_DIMS
 WITH_RECORDS = "with `[[records]]`"
-HISTORIES = "`[output] histories = true`"
+HISTORIES_KEPT = "`[output] histories = true`"
+WITH_TARGET = "`[scale] target`"
+SCALED_TO_SA = "`[scale] sa`"
+WITH_DRIFTS = "dynamic, `[output] drifts` not empty"
 
 
-def _quantity_rows():
+ASKED_BY = {
+    "drift_ratio": "`[output] drifts` not empty",
+    "mesh_displacement": "`[output] shapes = true`",
+    "end_slope": "`[output] shapes = true`",
+}
+"""The ``[output]`` key that asks for each history beyond ``[output] quantities``."""
+
+
+def _asked(name) -> str:
+    """When a history is recorded: its ``[output]`` key."""
+    if name in QUANTITIES:
+        return f"`\"{name}\"` in `[output] quantities`"
+    if name not in ASKED_BY:
+        raise KeyError(f"seisframe/_docs.py: give the history {name!r} its [output] key in ASKED_BY")
+    return ASKED_BY[name]
+
+
+def _history_rows():
+    """Every history of the vocabulary, each followed by its peaks (``peak_``, ``peak_dynamic_``)."""
     rows = []
-    for q in QUANTITIES.values():
-        asked = f"`\"{q.name}\"` in `[output] quantities`"
-        rows.append(Row(q.name, (*RUN, "time", q.where, "axis"), f"{asked}, {HISTORIES}"))
-        rows.append(Row(peak_name(q.name), (*RUN, q.where, "axis"), asked + "; NaN where the run is not ok"))
+    for name in HISTORIES:
+        asked = _asked(name)
+        rows.append(Row(name, (*RUN, *history_dims(name)), f"{asked}, {HISTORIES_KEPT}"))
+        rows += [Row(peak, (*RUN, *history_dims(peak)), asked + "; NaN where the run is not ok")
+                 for peak in peak_names(name)]
     return rows
 
 
@@ -86,13 +110,24 @@ def _measure_rows():
     return rows
 
 
+
+MODES = [
+    Row("frequency", ("variant", "mode")),
+    Row("natural_period", ("variant", "mode")),
+    Row("participation_factor", ("variant", "mode", "axis")),
+    Row("effective_modal_mass", ("variant", "mode", "axis")),
+    Row("participating_mass", ("variant", "axis")),
+    Row("total_mass", ("variant",)),
+]
+"""The modal properties every result holds (dynamic, static and modal)."""
+
 DYNAMIC = [
-    *_quantity_rows(),
-    Row("ground_acceleration", ("scale", "record", "time"), f"{WITH_RECORDS}, {HISTORIES}"),
+    *_history_rows(),
+    Row("ground_acceleration", ("scale", "record", "time"), f"{WITH_RECORDS}, {HISTORIES_KEPT}"),
     Row("status", RUN),
     *(Row(name, RUN) for name in DIAGNOSTICS),
     Row("run_key", RUN),
-    Row("frequency", ("variant", "mode")),
+    *MODES,
     Row("rayleigh_alpha", ("variant", "damping")),
     Row("rayleigh_beta", ("variant", "damping")),
     Row("damping_ratio", ("variant", "damping", "mode")),
@@ -101,18 +136,21 @@ DYNAMIC = [
     Row("scale_factor", ("variant", "scale", "record"), WITH_RECORDS),
     *_measure_rows(),
     Row("spectrum", ("record", "period"), WITH_RECORDS),
+    Row("scale_period", ("variant",), f"{SCALED_TO_SA}, {WITH_RECORDS}"),
+    Row("target_spectrum", ("target_period",), f"{WITH_TARGET}, {WITH_RECORDS}"),
+    Row("target_at_scale_period", ("variant",), f"{WITH_TARGET} and {SCALED_TO_SA}, {WITH_RECORDS}"),
 ]
 """The variables of a dynamic result (``[analysis] type = "dynamic"``)."""
 
 STATIC = [
     Row("displacement", ("variant", "node", "axis"), vocabulary="static_displacement"),
     Row("reaction", ("variant", "support", "axis")),
-    Row("frequency", ("variant", "mode")),
+    *MODES,
 ]
 """The variables of a static result."""
 
 MODAL = [
-    Row("frequency", ("variant", "mode")),
+    *MODES,
     Row("mode_shape", ("variant", "mode", "node", "axis")),
     Row("rigid_modes", ("variant",)),
 ]
@@ -139,9 +177,18 @@ COORDINATES = [
     Coordinate("record_format", ("record",), "", "the file's format", f"dynamic, {WITH_RECORDS}"),
     Coordinate("record_direction", ("record",), "", "direction the record shakes the frame in, `x` or `y`",
                f"dynamic, {WITH_RECORDS}"),
-    Coordinate("time", ("time",), "s", "0.0 (the initial state), then every `dt × every`", f"dynamic, {HISTORIES}"),
+    Coordinate("time", ("time",), "s", "0.0 (the initial state), then every `dt × every`", f"dynamic, {HISTORIES_KEPT}"),
     Coordinate("period", ("period",), "s", "periods of `spectrum` (`[output] spectrum_periods`)",
                f"dynamic, {WITH_RECORDS}"),
+    Coordinate("target_period", ("target_period",), attributes("target_period")["units"],
+               "periods of `target_spectrum`: the file's, times `[scale] time`",
+               f"dynamic, {WITH_TARGET}, {WITH_RECORDS}"),
+    Coordinate("drift", ("drift",), "", "the drift pairs of `[output] drifts`, named `upper-lower`", WITH_DRIFTS),
+    Coordinate("drift_upper", ("drift",), "", "the pair's upper node", WITH_DRIFTS),
+    Coordinate("drift_lower", ("drift",), "", "the pair's lower node", WITH_DRIFTS),
+    Coordinate("drift_height", ("drift",), "m",
+               "reference height of the upper node above the lower (variant 0; each variant's `drift_ratio` "
+               "is over its own)", WITH_DRIFTS),
     Coordinate("node", ("node",), "", "the kept nodes (`[output] nodes`)"),
     Coordinate("node_position", ("node", "axis"), "m", "reference position of the node (variant 0)"),
     Coordinate("axis", ("axis",), "", "`x`, `y`"),

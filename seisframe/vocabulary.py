@@ -162,10 +162,11 @@ def attributes(name: str) -> dict:
         return {"units": q.units, "long_name": q.long_name}
     if name.startswith("peak_dynamic_") and name[13:] in HISTORIES:
         q = HISTORIES[name[13:]]
-        return {"units": q.units, "long_name": f"peak absolute change from the initial state of the {q.long_name}"}
+        return {"units": q.units, "long_name": f"peak change from the initial state (largest absolute value over "
+                f"time) of the {q.long_name}"}
     if name.startswith("peak_") and name[5:] in HISTORIES:
         q = HISTORIES[name[5:]]
-        return {"units": q.units, "long_name": f"peak absolute {q.long_name}"}
+        return {"units": q.units, "long_name": f"peak (largest absolute value over time) of the {q.long_name}"}
     if name in MEASURES:
         m = MEASURES[name]
         return {"units": m.units, "long_name": m.long_name}

@@ -18,11 +18,12 @@ from seisframe.config import load_campaign
 from seisframe.config._schema import Campaign
 from seisframe.plots import KINDS
 from seisframe.solvers._api import STOP_REASONS
-from seisframe.vocabulary import LAYOUT_DIMS, MEASURES, QUANTITIES, RUN_DIMS, STATUSES, VARIABLES, peak_name
+from seisframe.vocabulary import HISTORIES, LAYOUT_DIMS, MEASURES, RUN_DIMS, STATUSES, VARIABLES, peak_names
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 RECORD = ROOT / "data" / "records" / "peer-classic" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+TARGET = ROOT / "data" / "spectra" / "asce7-dmax.csv"
 
 
 def doc(name):
@@ -36,8 +37,9 @@ def test_generated_parts_are_current():
 # ----------------------------------------------------------------------------- the result dataset
 
 def vocabulary_names():
-    """Every result name the vocabulary declares, with the peak_ and applied_ forms."""
-    names = set(QUANTITIES) | {peak_name(q) for q in QUANTITIES} | set(VARIABLES)
+    """Every result name the vocabulary declares: the histories (quantities, drifts, shapes) with their
+    peak_ and peak_dynamic_ forms, the measures with their applied_ forms, the other variables."""
+    names = set(HISTORIES) | {p for h in HISTORIES for p in peak_names(h)} | set(VARIABLES)
     return names | set(MEASURES) | {f"applied_{m}" for m in MEASURES}
 
 
@@ -51,11 +53,14 @@ def test_every_vocabulary_name_is_documented():
 
 def test_every_vocabulary_variable_has_a_row():
     rows = _docs.DYNAMIC + _docs.STATIC + _docs.MODAL
-    used = {r.vocabulary or r.name for r in rows}
+    coordinates = {c.name: c for c in _docs.COORDINATES if c.name in VARIABLES}  # e.g. target_period
+    used = {r.vocabulary or r.name for r in rows} | set(coordinates)
     missing = sorted(set(VARIABLES) - used)
     assert not missing, f"give {missing} a row (dims, when present) in seisframe/_docs.py"
     for row in rows:  # each row's units and long name are the vocabulary's
         assert row.attrs["units"] and row.attrs["long_name"], row.name
+    for name, entry in coordinates.items():  # a coordinate the vocabulary declares has its units
+        assert entry.units == VARIABLES[name][0], name
 
 
 TAIL = f"""
@@ -66,13 +71,16 @@ modes = [1]
 name = "elcentro"
 file = "{RECORD.as_posix()}"
 [scale]
-pga = [1.0, 2.0]
+sa = [1.0, 2.0]
+target = "{TARGET.as_posix()}"
 [analysis]
 formulation = "linear"
 dt = 0.01
 duration = 0.1
 [output]
-quantities = ["displacement", "velocity", "acceleration", "reaction"]
+quantities = ["displacement", "velocity", "acceleration", "reaction", "base_shear"]
+drifts = [["B", "A"], ["C", "D"]]
+shapes = true
 """
 
 FREE = """
@@ -87,8 +95,8 @@ force = true
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    """Real results: dynamic with records (every quantity), dynamic without records (central
-    difference), static and modal; {name: (dataset, rows of its kind, the varied keys)}."""
+    """Real results: dynamic with records (every quantity and history: drifts, shapes; scaled to Sa
+    with a target spectrum), dynamic without records (central difference), static and modal; {name: (dataset, rows of its kind, the varied keys)}."""
     folder = tmp_path_factory.mktemp("docs")
     cases = {
         "dynamic": (TAIL, _docs.DYNAMIC),
@@ -135,7 +143,8 @@ def test_every_name_of_real_results_is_documented(results):
                 assert coord.attrs["units"] == entry.units, f"{case}: coordinate {name} units"
         for name in ds.attrs:
             assert name in attributes and f"`{name}`" in text, f"{case}: attribute {name} is not documented"
-    assert {"peak_reaction", "applied_cav", "critical_step", "spectrum", "mode_shape"} <= seen
+    assert {"peak_reaction", "applied_cav", "critical_step", "spectrum", "mode_shape", "peak_dynamic_drift_ratio",
+            "end_slope", "target_at_scale_period", "effective_modal_mass"} <= seen
 
 
 # ----------------------------------------------------------------------------- the campaign file
