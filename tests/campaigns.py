@@ -43,3 +43,9 @@ def run_dataset(campaign_file, **options):
 
     report = run_campaign(campaign_file, campaign_file.folder / f"run-{next(_runs)}.nc", **options)
     return xr.load_dataset(report.path)
+
+
+def stderr_lines(text):
+    """The lines a test of one message expects on stderr: without the note that the short analysis of
+    a test ends before its record's strong motion (InputTruncatedWarning), which such tests trigger."""
+    return [line for line in text.strip().splitlines() if "before the strong motion" not in line]

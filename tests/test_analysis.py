@@ -12,7 +12,7 @@ import xarray as xr
 from scipy import signal, stats
 from scipy.optimize import minimize
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 from seisframe import SeisframeError
 from seisframe._errors import SeisframeWarning
 from seisframe.analysis import (Fragility, first_flexible_period, fragility, ida_curves, ida_fractiles,
@@ -345,7 +345,7 @@ def test_fragility_on_the_command_line(campaign, tmp_path):
     assert done.exit_code == 0, done.output
     assert out.read_bytes()[:4] == b"\x89PNG"
     done = run_cli("plot", campaign[0], "fragility", "-o", out)
-    assert done.exit_code == 1 and len(done.stderr.strip().splitlines()) == 1
+    assert done.exit_code == 1 and len(stderr_lines(done.stderr)) == 1
     assert "fragility: --limit: fragility needs the limit" in done.stderr
     done = run_cli("plot", campaign[0], "ida", "--measure", "mmi", "-o", out)
     assert done.exit_code == 1 and "measure 'mmi': unknown" in done.stderr

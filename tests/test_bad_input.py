@@ -17,7 +17,7 @@ from seisframe.config import FrameSpec, ImplausibleValueWarning, Section, load_c
 from seisframe.model import MAX_COORDINATES, build_model, coordinate_count
 from seisframe.records import UNITS, read_record
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 
 ROOT = Path(__file__).resolve().parents[1]
 RECORD = ROOT / "data" / "records" / "peer-classic" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
@@ -54,7 +54,7 @@ def assert_refused(tmp_path, text, key, *fragments, command="run"):
     `.partial` checkpoint folder, no temporary file."""
     result = run_cli(command, write(tmp_path, text))
     assert result.exit_code == 1, result.output
-    lines = result.stderr.strip().splitlines()
+    lines = stderr_lines(result.stderr)
     assert len(lines) == 1, result.stderr
     assert key in lines[0] and "Traceback" not in result.output, lines[0]
     for fragment in fragments:
@@ -301,7 +301,7 @@ def test_the_user_sees_one_warning_line_and_the_run_goes_on(tmp_path):
         '"sections.steel.I"', '# "sections.steel.I"')
     done = _cli("check", write(tmp_path, text), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    lines = done.stderr.strip().splitlines()
+    lines = stderr_lines(done.stderr)
     assert len(lines) == 1, done.stderr
     assert lines[0].startswith("seisframe: warning: ") and "MPa" in lines[0]
     assert ": sections.steel.E = 2.05e+05 Pa" in lines[0]
@@ -314,7 +314,7 @@ def test_a_record_in_gal_declared_g_is_one_warning_line(tmp_path):
     text = _mutate(f'file = "{RECORD.as_posix()}"', f'file = "{record.as_posix()}"\nunits = "g"')
     done = _cli("check", write(tmp_path, text), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    lines = done.stderr.strip().splitlines()
+    lines = stderr_lines(done.stderr)
     assert len(lines) == 1, done.stderr
     assert lines[0].startswith("seisframe: warning: ") and ": record 'elcentro': PGA 2700 m/s^2 (275 g)" in lines[0], lines[0]
     assert "gal (cm/s^2)" in lines[0]

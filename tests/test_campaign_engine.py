@@ -16,7 +16,7 @@ from seisframe.campaign import Progress, run_campaign
 from seisframe.config import load_campaign
 from seisframe.store import RunStore, checkpoint_folder, summarize
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = ROOT.parent / "shared" / "checks" / "check_result.py"
@@ -189,7 +189,7 @@ def test_a_second_writer_is_refused_and_names_the_first(tmp_path):
         result = run_cli("run", cf.path, "-o", target)
         assert result.exit_code == 1
         assert f"another seisframe run is writing it (pid {os.getpid()}" in result.stderr
-        assert len(result.stderr.strip().splitlines()) == 1
+        assert len(stderr_lines(result.stderr)) == 1
     assert run_cli("run", cf.path, "-o", target).exit_code == 0
 
 
@@ -255,18 +255,18 @@ def test_progress_is_told_in_runs_and_quiet_is_silent(tmp_path, monkeypatch):
     cf = portal(tmp_path)
     monkeypatch.setattr(runner, "COMPILING_AFTER", 0.0)  # as if the kernels had to compile
     compiling = run_cli("run", cf.path, "-o", tmp_path / "c.nc")
-    assert compiling.stderr.splitlines()[1].startswith("compiling the kernels")
+    assert stderr_lines(compiling.stderr)[1].startswith("compiling the kernels")
     monkeypatch.undo()
     result = run_cli("run", cf.path, "-o", tmp_path / "a.nc")
     assert result.exit_code == 0
-    said = result.stderr.splitlines()
+    said = stderr_lines(result.stderr)
     assert said[0] == "16 runs"  # then "compiling the kernels..." if that takes over half a second
     assert said[-2].startswith("16/16 runs (")  # not a terminal: a log line every few seconds and the last
     assert said[-1] == f"writing {tmp_path / 'a.nc'}"
     quiet = run_cli("run", cf.path, "-o", tmp_path / "b.nc", "--quiet")
-    assert quiet.exit_code == 0 and quiet.stderr == ""
+    assert quiet.exit_code == 0 and stderr_lines(quiet.stderr) == []
     again = run_cli("run", cf.path, "-o", tmp_path / "a.nc")
-    assert again.stderr.splitlines()[0] == "16 runs: 16 kept from an earlier run, 0 to run"
+    assert stderr_lines(again.stderr)[0] == "16 runs: 16 kept from an earlier run, 0 to run"
 
 
 def test_ctrl_c_stops_the_process_at_once_and_says_what_is_kept(tmp_path):
@@ -297,7 +297,7 @@ def test_a_vertical_record_is_refused_unless_its_direction_is_set(tmp_path):
     text = cf.path.read_text().replace(RECORDS["elcentro"], VERTICAL.name)
     cf.path.write_text(text)
     result = run_cli("run", cf.path)
-    assert result.exit_code == 1 and len(result.stderr.strip().splitlines()) == 1
+    assert result.exit_code == 1 and len(stderr_lines(result.stderr)) == 1
     assert "records[0].direction" in result.stderr and "vertical component" in result.stderr and "'UP'" in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["portal.toml"]
 
@@ -414,7 +414,8 @@ def test_a_duration_that_cuts_a_record_s_strong_motion_says_so(tmp_path):
         cf = portal(tmp_path, records=("elcentro",), duration=10.0)
         run_campaign(cf, tmp_path / "short.nc")
     message = str(caught[0].message)
-    assert "'elcentro'" in message and f"{felt:.1%}" in message and f"duration to {np.ceil(t95):g} s" in message
+    assert len(caught) == 1 and "1 record(s), 'elcentro'" in message and f"as little as {felt:.1%}" in message
+    assert f"analysis.duration = {np.ceil(t95):g} s keeps every one" in message
     with w.catch_warnings():
         w.simplefilter("error", InputTruncatedWarning)
         run_campaign(portal(tmp_path, records=("elcentro",), duration=30.0, name="long.toml"), tmp_path / "long.nc")

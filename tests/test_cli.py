@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = ROOT.parent / "shared" / "checks" / "check_result.py"
@@ -144,7 +144,7 @@ def test_a_mistake_is_one_clear_line(tmp_path, name):
     good.write_bytes(b"a good result from before")
     result = run_cli("run", campaign)
     assert result.exit_code == 1
-    lines = result.stderr.strip().splitlines()
+    lines = stderr_lines(result.stderr)
     assert len(lines) == 1, result.stderr
     assert expected in lines[0]
     assert "Traceback" not in result.output
@@ -220,7 +220,7 @@ def test_summary_of_something_else_is_one_line(tmp_path, name, expected):
     write(tmp_path, PORTAL)
     result = run_cli("summary", tmp_path / name)
     assert result.exit_code == 1
-    assert expected in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert expected in result.stderr and len(stderr_lines(result.stderr)) == 1
 
 
 def test_the_result_is_an_ordinary_file(tmp_path):

@@ -30,7 +30,7 @@ from seisframe.model import build_model
 from seisframe.records import on_grid, read_record
 from seisframe.solvers import Outputs, critical_step, equilibrium, make_outputs, run_many, tangent_stiffness
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 
 ROOT = Path(__file__).resolve().parents[1]
 ELCENTRO = ROOT / "data" / "records" / "peer-classic" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
@@ -95,7 +95,7 @@ def write_at2(path, samples_in_g, dt):
 def one_line_refusal(result, *fragments):
     """The CLI exited 1 with one line on stderr holding every fragment, and no traceback."""
     assert result.exit_code == 1, result.output
-    lines = result.stderr.strip().splitlines()
+    lines = stderr_lines(result.stderr)
     assert len(lines) == 1 and "Traceback" not in result.output, result.output
     for fragment in fragments:
         assert fragment in lines[0], lines[0]

@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 from matplotlib.image import imread
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 from seisframe.plots import (Choice, PlotOptions, auto_magnification, frame_geometry, history_data, ida_curves,
                              shape_data, stopped_percentile)
 
@@ -218,7 +218,7 @@ def test_a_mistake_is_one_line(tmp_path, results, which, args, expected):
     out.write_bytes(b"a good plot from before")
     done = run_cli("plot", result, *args, *(() if "-o" in args else ("-o", out)))
     assert done.exit_code == 1
-    lines = done.stderr.strip().splitlines()
+    lines = stderr_lines(done.stderr)
     assert len(lines) == 1 and expected in lines[0], done.stderr
     assert out.read_bytes() == b"a good plot from before"
 

@@ -9,7 +9,7 @@ import xarray as xr
 from matplotlib.collections import LineCollection
 from PIL import Image
 
-from campaigns import run_cli, run_dataset
+from campaigns import run_cli, run_dataset, stderr_lines
 from seisframe.config import load_campaign
 from seisframe.model import build_model
 from seisframe.plots import STRAIGHT, PlotOptions, deformed_shape, draw, shape_data
@@ -251,6 +251,6 @@ def test_a_mistake_is_one_line(results, tmp_path, monkeypatch, args, expected):
     monkeypatch.chdir(tmp_path)
     done = run_cli("plot", results["pendulum"], *args)
     assert done.exit_code == 1
-    lines = done.stderr.strip().splitlines()
+    lines = stderr_lines(done.stderr)
     assert len(lines) == 1 and expected in lines[0], done.stderr
     assert not list(tmp_path.iterdir())

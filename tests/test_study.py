@@ -20,6 +20,8 @@ from seisframe.config import load_campaign
 from seisframe.study import (expand_settings, history_errors, pareto_front, prepare_scene, run_study, simulate,
                              write_study)
 
+from campaigns import stderr_lines
+
 FORMATS_COLUMNS = ["formulation", "integrator", "dt", "elements", "seconds_per_run", "stable",
                    "error_peak_displacement", "error_rms_displacement", "reference"]
 
@@ -236,7 +238,7 @@ def run_cli(*args):
 def test_cli_bad_study_table_is_one_line(tmp_path, study_table, message):
     result = run_cli("study", write_campaign(tmp_path, study_table))
     assert result.exit_code == 1
-    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert message in result.stderr and len(stderr_lines(result.stderr)) == 1, result.stderr
     assert "Traceback" not in result.output
 
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from campaigns import PORTAL_FRAME, run_cli
+from campaigns import PORTAL_FRAME, run_cli, stderr_lines
 from seisframe.campaign import run_campaign
 from seisframe.config import ImplausibleValueWarning, load_campaign
 from seisframe.plots import Choice, PlotOptions, draw
@@ -286,7 +286,7 @@ def test_bad_target_is_one_line_naming_scale_target(tmp_path, case, command):
         target.write_text(content)
     done = run_cli(command, tmp_path / "campaign.toml")
     assert done.exit_code == 1, done.output
-    lines = done.stderr.strip().splitlines()
+    lines = stderr_lines(done.stderr)
     assert len(lines) == 1 and "Traceback" not in done.output, done.stderr
     assert "scale.target" in lines[0] and str(target) in lines[0] and fragment in lines[0], lines[0]
     assert not (tmp_path / "out.nc").exists()

@@ -157,20 +157,26 @@ def _arias_until(record, time):
     return float(felt), float(np.interp(0.95, cumulative / cumulative[-1], np.arange(len(cumulative)) * record.dt))
 
 
-def _warn_truncated(campaign_file, record, end):
-    """One line when the analysis, ending at `end` (s), ends before a record's strong motion does (95 % of
-    its Arias intensity, the end of its significant duration D5-95)."""
-    if end >= record.duration:
+def _warn_truncated(campaign_file, records, end):
+    """One line when the analysis, ending at `end` (s), ends before the strong motion of some records does
+    (95 % of their Arias intensity, the end of their significant duration D5-95)."""
+    cut = []
+    for record in records:
+        if end < record.duration:
+            felt, t95 = _arias_until(record, end)
+            if end < t95:
+                cut.append((record.name, felt, t95))
+    if not cut:
         return
-    felt, t95 = _arias_until(record, end)
-    if end >= t95:
-        return
+    names = ", ".join(repr(name) for name, _, _ in cut[:3]) + (f" and {len(cut) - 3} more" if len(cut) > 3 else "")
+    least = min(felt for _, felt, _ in cut)
+    longest = max(t95 for _, _, t95 in cut)
     warnings.warn_explicit(
-        f"record {record.name!r}: the analysis ends at {end:g} s, the record at {record.duration:g} s: the frame "
-        f"feels {felt:.1%} of its Arias intensity (95 % of it is reached at {t95:.3g} s), while its scale factor "
-        f"and intensity measures are of the whole record; set analysis.duration to {math.ceil(t95):g} s or more, or "
-        "leave it out (the longest record's)", InputTruncatedWarning, filename=str(campaign_file.path), lineno=0,
-        module="seisframe")
+        f"the analysis ends at {end:g} s, before the strong motion (95 % of the Arias intensity) of "
+        f"{len(cut)} record(s), {names}: the frame feels as little as {least:.1%} of one's Arias intensity "
+        f"while scale factors and intensity measures are of the whole records; analysis.duration = "
+        f"{math.ceil(longest):g} s keeps every one (or leave it out: the longest record's)",
+        InputTruncatedWarning, filename=str(campaign_file.path), lineno=0, module="seisframe")
 
 
 def applied_measures(campaign_file, records, unit, dt):
@@ -183,7 +189,6 @@ def applied_measures(campaign_file, records, unit, dt):
         n = min(len(row), int(math.floor(record.duration / dt + 1e-9)) + 1)
         applied = intensity_measures(Record(name=record.name, dt=dt, acceleration=row[:max(n, 2)]))
         found.append(applied)
-        _warn_truncated(campaign_file, record, (len(row) - 1) * dt)
         if dt > record.dt * (1 + 1e-9):
             whole, kept = intensity_measures(record), intensity_measures(resample(record, dt))
             if min(kept["pga"] / whole["pga"], kept["arias"] / whole["arias"]) >= 1.0 - FILTERED:
@@ -194,6 +199,8 @@ def applied_measures(campaign_file, records, unit, dt):
                 f"of its Arias intensity (the rest is filtered out; the result's applied_* are what the frame "
                 f"felt); a step of {record.dt:g} s applies it whole",
                 InputFilteredWarning, filename=str(campaign_file.path), lineno=0, module="seisframe")
+    if records:
+        _warn_truncated(campaign_file, records, (unit.shape[1] - 1) * dt)
     return {k: np.array([m[k] for m in found]) for k in found[0]} if found else {}
 
 
