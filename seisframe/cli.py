@@ -277,7 +277,7 @@ def plot(
     fps: float = typer.Option(20.0, "--fps", min=0.1, help="animate: frames a second."),
     magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes, animate: the drawing factor, 1 = true scale (default shape: true scale, or the largest displacement at 10 % of the frame when smaller; modes 15 %)."),
     count: int = typer.Option(4, "--count", help="modes: how many modes."),
-    measure: str = typer.Option("auto", "--measure", help="ida, fragility: the intensity measure, auto (the scale's kind) | pga | pgv | pgd | arias_intensity | cav | sa | sa_t1."),
+    measure: str = typer.Option("auto", "--measure", help="ida, fragility: the intensity measure, auto (the scale's kind) | pga | pgv | pgd | arias_intensity | significant_duration | cav | sa | sa_t1."),
     limit: Optional[float] = typer.Option(None, "--limit", help="fragility: the limit of the peak response, in its units."),
     method: str = typer.Option("stripes", "--method", help="fragility: stripes (binomial counts per level) | ida (each record's capacity)."),
     size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
