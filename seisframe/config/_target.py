@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import SeisframeError
+from .._parse import finite_number, is_number
 
 __all__ = ["TargetSpectrum", "read_target", "parse_target", "TARGET_KEY"]
 
@@ -74,22 +75,6 @@ def _fields(line: str) -> list:
     return [f.strip().strip('"\'') for f in re.split(separator, line.strip())]
 
 
-def _is_number(token: str) -> bool:
-    try:
-        float(token)
-    except ValueError:
-        return False
-    return True
-
-
-def _number(token: str, where: str) -> float:
-    try:
-        value = float(token)
-    except ValueError:
-        raise SeisframeError(f"{where}: {token!r} is not a number") from None
-    if not math.isfinite(value):
-        raise SeisframeError(f"{where}: {token!r} is not finite")
-    return value
 
 
 def _header_units(name: str) -> str | None:
@@ -122,14 +107,14 @@ def _rows(text: str, where: str, units: str) -> list:
         if not line:
             continue
         fields, at = _fields(line), f"{where}, line {number}"
-        if first and not _is_number(fields[0]):
+        if first and not is_number(fields[0]):
             first = False
             _header(fields, line, at, units)
             continue
         first = False
         if len(fields) != 2:
             raise SeisframeError(f"{at}: {len(fields)} columns; give two, period (s) and sa")
-        rows.append((number, _number(fields[0], at), _number(fields[1], at)))
+        rows.append((number, finite_number(fields[0], f"{at}: "), finite_number(fields[1], f"{at}: ")))
     return rows
 
 

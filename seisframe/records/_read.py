@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from seisframe._errors import SeisframeError
+from seisframe._parse import finite_number, is_number
 
 __all__ = ["Record", "read_record", "STANDARD_GRAVITY", "UNITS", "PLAUSIBLE_PGA", "PLAUSIBLE_MAX_STEP"]
 
@@ -231,15 +232,6 @@ def _as_text(raw):
         return None
 
 
-def _number(path, lineno, token):
-    """``float(token)``, finite, or an error naming the file and the line."""
-    try:
-        value = float(token)
-    except ValueError:
-        raise SeisframeError(f"{path}, line {lineno}: sample {token!r} is not a number") from None
-    if not math.isfinite(value):
-        raise SeisframeError(f"{path}, line {lineno}: sample {token!r} is not finite")
-    return value
 
 
 def _parse_at2(path, text):
@@ -294,7 +286,7 @@ def _at2_samples(path, body, npts):
             samples = None
     if samples is not None and samples.size == npts and np.isfinite(samples).all():
         return samples
-    values = [_number(path, i, tok) for i, line in enumerate(body.splitlines(), 5) for tok in line.split()]
+    values = [finite_number(tok, f"{path}, line {i}: sample ") for i, line in enumerate(body.splitlines(), 5) for tok in line.split()]
     if len(values) != npts:
         raise SeisframeError(f"{path}, line 4: header says NPTS={npts} but the file holds {len(values)} samples")
     return np.array(values)
@@ -331,18 +323,12 @@ def _data_lines(text):
             yield lineno, tokens
 
 
-def _is_number(token):
-    try:
-        float(token)
-    except ValueError:
-        return False
-    return True
 
 
 def _looks_two_column(text):
     """True when the first data line (after at most one header line) holds two numbers."""
     for i, (_, tokens) in enumerate(_data_lines(text)):
-        numeric = [_is_number(t) for t in tokens]
+        numeric = [is_number(t) for t in tokens]
         if len(tokens) == 2 and all(numeric):
             return True
         if i > 0 or any(numeric):
@@ -353,7 +339,7 @@ def _looks_two_column(text):
 def _parse_two_column(path, text):
     """``(dt, samples, metadata)`` of a ``time acceleration`` text file."""
     rows = list(_data_lines(text))
-    if not all(_is_number(t) for t in rows[0][1]):
+    if not all(is_number(t) for t in rows[0][1]):
         rows = rows[1:]  # one header line of column names
     times, samples = [], []
     for lineno, tokens in rows:
@@ -361,8 +347,8 @@ def _parse_two_column(path, text):
             raise SeisframeError(
                 f"{path}, line {lineno}: expected 2 columns (time, acceleration), found {len(tokens)}"
             )
-        times.append(_number(path, lineno, tokens[0]))
-        samples.append(_number(path, lineno, tokens[1]))
+        times.append(finite_number(tokens[0], f"{path}, line {lineno}: sample "))
+        samples.append(finite_number(tokens[1], f"{path}, line {lineno}: sample "))
     if len(times) < 2:
         raise SeisframeError(f"{path}: a two-column file needs at least 2 samples to give the time step")
     times = np.array(times)
