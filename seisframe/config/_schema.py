@@ -248,7 +248,10 @@ class StudySpec(_Table):
     to every member's `elements`. modes: modes kept by the modal integrator (default [analysis.modes];
     a number above the frame's coordinates keeps them all). records: how many of the campaign's first
     records make the scene. duration: s (default: the campaign's). min_time: s, each setting is timed
-    over enough runs to last at least this long.
+    over enough runs to last at least this long. budget: s, a setting whose measurement (its run and
+    timed batches) is predicted to take longer is skipped (0: no budget). departure: a fraction
+    (e.g. 0.05): also find the scale of the record at which `linear` and `pdelta` depart from `ancf`
+    by it in peak drift (or displacement); None: not searched.
     """
 
     formulations: list[Formulation] = ["ancf", "linear", "pdelta"]
@@ -260,6 +263,13 @@ class StudySpec(_Table):
     records: int = Field(default=1, ge=1)
     duration: float | None = Field(default=None, gt=0, allow_inf_nan=False)
     min_time: float = Field(default=0.2, gt=0, le=60, allow_inf_nan=False)
+    budget: float = Field(default=5.0, ge=0, allow_inf_nan=False)  # 0: no budget
+    departure: float | None = Field(default=None, gt=0, lt=1, allow_inf_nan=False)
+
+    @property
+    def budget_seconds(self):
+        """`budget`, s, or None for none (budget = 0)."""
+        return self.budget or None
 
     @field_validator("formulations", "integrators", "dt", "critical_fraction", "refinement", "modes")
     @classmethod

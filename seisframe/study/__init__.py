@@ -5,16 +5,20 @@ campaign's scene, is timed on one thread with its kernels compiled, and is compa
 converged reference (ancf, Newmark, the finest step / 8, twice the finest mesh).
 """
 from ._grid import DT_FACTORS, Setting, expand_settings, study_steps
-from ._measure import (COLUMNS, PEAK_FLOOR, REFERENCE_DIVISOR, REPEATS, Reference, Response, Study, compare,
-                       history_errors, measure, reference_solution, run_study, simulate)
+from ._budget import Cost, predicted_seconds, probe
+from ._measure import (COLUMNS, PEAK_FLOOR, QUANTITIES, REFERENCE_DIVISOR, REPEATS, SKIPPED, Measurement, Reference,
+                       Response, Study, compare, history_errors, measure, peak_difference, reference_solution,
+                       run_study, simulate)
 from ._plot import pareto_front, plot_pareto
 from ._scene import Scene, State, prepare_scene
 from ._table import VARIABLES, default_folder, study_dataset, write_study
 
 __all__ = [
     "DT_FACTORS", "Setting", "expand_settings", "study_steps",
-    "COLUMNS", "PEAK_FLOOR", "REFERENCE_DIVISOR", "REPEATS", "Reference", "Response", "Study", "compare",
-    "history_errors", "measure", "reference_solution", "run_study", "simulate",
+    "Cost", "predicted_seconds", "probe",
+    "COLUMNS", "PEAK_FLOOR", "QUANTITIES", "REFERENCE_DIVISOR", "REPEATS", "SKIPPED", "Measurement", "Reference",
+    "Response", "Study", "compare", "history_errors", "measure", "peak_difference", "reference_solution",
+    "run_study", "simulate",
     "pareto_front", "plot_pareto",
     "Scene", "State", "prepare_scene",
     "VARIABLES", "default_folder", "study_dataset", "write_study",

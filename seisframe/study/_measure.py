@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -12,12 +12,21 @@ import pandas as pd
 from .._errors import SeisframeError
 from ..solvers import make_outputs, run_many
 from ..vocabulary import OK
+from ._budget import predicted_seconds, probe
 from ._grid import expand_settings, study_steps
 from ._plot import pareto_front
 from ._scene import prepare_scene
 
-__all__ = ["Response", "Reference", "Study", "COLUMNS", "REPEATS", "PEAK_FLOOR", "REFERENCE_DIVISOR",
-           "simulate", "measure", "history_errors", "compare", "reference_solution", "run_study"]
+__all__ = ["Response", "Reference", "Study", "COLUMNS", "QUANTITIES", "REPEATS", "PEAK_FLOOR", "REFERENCE_DIVISOR",
+           "SKIPPED", "Measurement", "simulate", "measure", "peak_difference", "history_errors", "compare", "reference_solution",
+           "run_study"]
+
+QUANTITIES = ("displacement", "acceleration", "reaction")
+"""What the scene records, and what the errors are measured on: displacement relative to the ground
+and absolute acceleration at the output nodes, m and m/s^2, and the support reactions, N."""
+
+SKIPPED = "skipped (predicted {seconds:.3g} s > budget {budget:g} s)"
+"""The status of a setting not run: its predicted time is above ``[study] budget``."""
 
 REPEATS = 3
 """Timed batches per setting (after the run that gives its result); the best one counts."""
@@ -32,13 +41,16 @@ COLUMNS = [
     "formulation", "integrator", "dt", "elements", "refinement", "modes", "steps", "seconds_per_run", "stable",
     "status", "error_peak_displacement", "error_rms_displacement", "reference", "reference_error_peak_displacement",
     "reference_error_rms_displacement", "critical_step", "pareto",
+    "error_peak_acceleration", "error_rms_acceleration", "error_peak_reaction", "error_rms_reaction",
+    "reference_error_peak_acceleration", "reference_error_rms_acceleration", "reference_error_peak_reaction",
+    "reference_error_rms_reaction", "predicted_seconds", "measured_seconds",
 ]
 """The study table's columns, in order."""
 
 
 @dataclass(frozen=True)
 class Response:
-    """Displacement histories of one setting.
+    """The histories of one setting.
 
     Attributes
     ----------
@@ -48,11 +60,17 @@ class Response:
         Relative to the ground, m, x then y of each output node.
     status : ndarray (n_records,) of str
         ok, diverged or failed.
+    acceleration : ndarray (n_records, n_steps + 1, 2 n_nodes), optional
+        Absolute, m/s^2, as displacement.
+    reaction : ndarray (n_records, n_steps + 1, n_reaction_rows), optional
+        Support reactions, N.
     """
 
     dt: float
     displacement: np.ndarray
     status: np.ndarray
+    acceleration: np.ndarray | None = None
+    reaction: np.ndarray | None = None
 
     @property
     def ok(self):
@@ -78,8 +96,10 @@ class Reference:
     label : str
         E.g. ``"ancf newmark dt=0.00015625 s elements=48 (refinement 4)"``.
     step_change, mesh_change : tuple of float
-        (peak, RMS) relative change of the reference when its step is doubled, and when its mesh is
-        halved: upper estimates of its own time and mesh errors.
+        (peak, RMS) relative change of the reference's displacement when its step is doubled, and
+        when its mesh is halved: upper estimates of its own time and mesh errors.
+    changes : dict
+        quantity: (step_change, mesh_change), the same for each of QUANTITIES.
     """
 
     response: Response
@@ -88,11 +108,19 @@ class Reference:
     label: str
     step_change: tuple
     mesh_change: tuple
+    changes: dict = field(default_factory=dict)
 
     @property
     def error(self):
         """(peak, RMS): the larger of the step and mesh changes, an upper estimate of the reference's error."""
         return tuple(max(a, b) for a, b in zip(self.step_change, self.mesh_change))
+
+    def error_of(self, quantity):
+        """(peak, RMS) upper estimate of the reference's own error in one of QUANTITIES (NaN if unknown)."""
+        if quantity not in self.changes:
+            return (math.nan, math.nan)
+        step, mesh = self.changes[quantity]
+        return tuple(max(a, b) for a, b in zip(step, mesh))
 
 
 @dataclass
@@ -112,15 +140,20 @@ def _runner(scene, formulation, integrator, refinement, dt, modes=0, workers=1, 
     def run(ground):
         return run_many(state.model, formulation, integrator, outputs, ground, dt, state.initial,
                         alpha=scene.alpha, beta=scene.beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
-                        max_iterations=a.max_iterations, modes=modes or a.modes, quantities=("displacement",),
+                        max_iterations=a.max_iterations, modes=modes or a.modes, quantities=QUANTITIES,
                         workers=workers)
     return run
+
+
+def _response(dt, result):
+    return Response(dt, result["displacement"], result["status"].astype(str), result["acceleration"],
+                    result["reaction"])
 
 
 def simulate(scene, formulation, integrator, refinement, dt, modes=0, workers=1) -> Response:
     """Run the scene once (every record) with one setting, recording every step; dt in s."""
     result = _runner(scene, formulation, integrator, refinement, dt, modes, workers)(scene.ground(dt))
-    return Response(dt, result["displacement"], result["status"].astype(str))
+    return _response(dt, result)
 
 
 def _timed(call, argument):
@@ -129,43 +162,78 @@ def _timed(call, argument):
     return time.perf_counter() - start, out
 
 
-def measure(scene, setting, dt, min_time, record_step=0.0):
-    """Run a setting and time it on one thread.
+@dataclass(frozen=True)
+class Measurement:
+    """What measuring a setting gave.
 
-    The kernels are compiled first (a run of two steps); the timed run gives the result. When it
-    lasts less than `min_time` (s), REPEATS batches of enough copies of the records to last
-    `min_time` / REPEATS each are timed too, and the best per-run time counts (setup such as assembly
-    and modal operators is then shared by the copies, as by the runs of a campaign).
+    Attributes
+    ----------
+    response : Response or None
+        None when the setting was skipped (predicted above the budget).
+    seconds_per_run : float
+        s a run (one record) on one thread; NaN unless every run ended ok.
+    predicted : float
+        Predicted wall time of the measurement (result run and timed batches), s.
+    measured : float
+        Its measured wall time, s (NaN: skipped).
+    """
+
+    response: Response | None
+    seconds_per_run: float
+    predicted: float
+    measured: float
+
+
+def _batches(run, ground, seconds, min_time):
+    """The best per-run time of REPEATS timed batches of copies of the records, s."""
+    n = ground.shape[0]
+    copies = math.ceil(min_time / REPEATS / max(seconds, 1e-9))
+    batch = np.tile(ground, (copies, 1))
+    best = seconds / n
+    for _ in range(REPEATS):
+        spent, _ = _timed(run, batch)
+        best = min(best, spent / (copies * n))
+    return best
+
+
+def measure(scene, setting, dt, min_time, record_step=0.0, budget=None) -> Measurement:
+    """Predict a setting's cost, then (within the budget) run it and time it on one thread.
+
+    A probe (`seisframe.study._budget.probe`: the kernels compiled, then two short timed runs)
+    predicts the measurement's wall time; above `budget` the setting is not run. Else the timed run
+    gives the result. When it lasts less than `min_time` (s), REPEATS batches of enough copies of
+    the records to last `min_time` / REPEATS each are timed too, and the best per-run time counts
+    (setup such as assembly and modal operators is then shared by the copies, as by the runs of a
+    campaign).
 
     Parameters
     ----------
     record_step : float
         s: a step dt finer than this is recorded only every ``floor(record_step / dt)`` steps
         (central difference against a coarser reference: saves memory, not accuracy).
+    budget : float, optional
+        s; None: no budget.
 
     Returns
     -------
-    Response, float
-        The result and seconds per run (one record), NaN unless every run ended ok.
+    Measurement
     """
     every = max(int(record_step / dt * (1 + 1e-9)), 1)
     run = _runner(scene, setting.formulation, setting.integrator, setting.refinement, dt, setting.modes,
                   every=every)
     ground = scene.ground(dt)
-    run(ground[:, :3])
+    predicted = predicted_seconds(probe(run, ground), ground.shape[1] - 1, ground.shape[0], min_time, REPEATS)
+    if budget is not None and predicted > budget:
+        return Measurement(None, math.nan, predicted, math.nan)
+    start = time.perf_counter()
     seconds, result = _timed(run, ground)
-    response = Response(dt * every, result["displacement"], result["status"].astype(str))
+    response = _response(dt * every, result)
     if not response.ok:
-        return response, math.nan
-    n = ground.shape[0]
-    per_run = seconds / n
+        return Measurement(response, math.nan, predicted, time.perf_counter() - start)
+    per_run = seconds / ground.shape[0]
     if seconds < min_time:
-        copies = math.ceil(min_time / REPEATS / max(seconds, 1e-9))
-        batch = np.tile(ground, (copies, 1))
-        for _ in range(REPEATS):
-            spent, _ = _timed(run, batch)
-            per_run = min(per_run, spent / (copies * n))
-    return response, per_run
+        per_run = _batches(run, ground, seconds, min_time)
+    return Measurement(response, per_run, predicted, time.perf_counter() - start)
 
 
 def _resample(grid, dt, u):
@@ -183,15 +251,36 @@ def _common_grid(dt, u, dt_ref, u_ref):
     return _resample(np.arange(n) * dt_ref, dt, u), u_ref[:n]
 
 
+def peak_difference(u, u_ref):
+    """max over components of ``|peak − peak_ref| / peak_ref``, peaks being max |u| over each one's
+    own steps; components whose reference peak is below PEAK_FLOOR of the largest are left out.
+
+    Parameters
+    ----------
+    u, u_ref : ndarray (n_t, n_components) and (n_t_ref, n_components)
+        Histories of one quantity (any units, the same for both).
+
+    Returns
+    -------
+    float
+        1; NaN when the reference's largest peak is 0.
+    """
+    peak, peak_ref = np.abs(u).max(axis=0), np.abs(u_ref).max(axis=0)
+    if peak_ref.max() == 0:
+        return math.nan
+    kept = peak_ref >= PEAK_FLOOR * peak_ref.max()
+    return float(np.max(np.abs(peak[kept] - peak_ref[kept]) / peak_ref[kept]))
+
+
 def history_errors(dt, u, dt_ref, u_ref):
-    """Relative peak and RMS errors of one displacement history against a reference.
+    """Relative peak and RMS errors of one history against a reference.
 
     Parameters
     ----------
     dt, dt_ref : float
         Steps of the two histories, s (both start at t = 0).
     u, u_ref : ndarray (n_t, n_components)
-        Displacement, m.
+        Displacement, m (or acceleration, m/s^2, or reaction, N: the same definitions).
 
     Returns
     -------
@@ -203,25 +292,28 @@ def history_errors(dt, u, dt_ref, u_ref):
         RMS over time and components of ``u − u_ref``, on the coarser grid, divided by the RMS of the
         reference's motion about its initial state ``u_ref − u_ref(0)``.
     """
-    peak, peak_ref = np.abs(u).max(axis=0), np.abs(u_ref).max(axis=0)
-    kept = peak_ref >= PEAK_FLOOR * peak_ref.max()
     a, b = _common_grid(dt, u, dt_ref, u_ref)
     motion = np.sqrt(np.mean((b - b[0]) ** 2))
-    if peak_ref.max() == 0 or motion == 0:
+    if np.abs(u_ref).max() == 0 or motion == 0:
         raise SeisframeError("study: the reference does not move (no ground motion, and the frame starts "
                              "at rest in equilibrium): there is nothing to measure")
-    error_peak = float(np.max(np.abs(peak[kept] - peak_ref[kept]) / peak_ref[kept]))
-    return error_peak, float(np.sqrt(np.mean((a - b) ** 2)) / motion)
+    return peak_difference(u, u_ref), float(np.sqrt(np.mean((a - b) ** 2)) / motion)
 
 
-def compare(response, reference):
-    """(peak, RMS) relative errors of a response against a reference response: the worst over the
-    records; NaN unless every run ended ok."""
-    if not response.ok:
+def compare(response, reference, quantity="displacement"):
+    """(peak, RMS) relative errors of a response against a reference response in one of QUANTITIES:
+    the worst over the records; NaN unless every run ended ok (or when either did not record it)."""
+    if response is None or not response.ok:
         return math.nan, math.nan
-    pairs = [history_errors(response.dt, u, reference.dt, r)
-             for u, r in zip(response.displacement, reference.displacement)]
+    histories, references = getattr(response, quantity), getattr(reference, quantity)
+    if histories is None or references is None or histories.shape[-1] == 0:
+        return math.nan, math.nan
+    pairs = [history_errors(response.dt, u, reference.dt, r) for u, r in zip(histories, references)]
     return max(p for p, _ in pairs), max(r for _, r in pairs)
+
+
+def _changes(runs):
+    return {q: (compare(runs[1], runs[0], q), compare(runs[2], runs[0], q)) for q in QUANTITIES}
 
 
 def reference_solution(scene, steps, refinements) -> Reference:
@@ -248,25 +340,37 @@ def reference_solution(scene, steps, refinements) -> Reference:
         if not run.ok:
             raise SeisframeError(f"study: the reference run (ancf newmark dt={step:.6g} s, refinement "
                                  f"{refinement}) ended {run.outcome}: give smaller [study] dt")
-    return Reference(runs[0], fine, elements, label, compare(runs[1], runs[0]), compare(runs[2], runs[0]))
+    changes = _changes(runs)
+    step, mesh = changes["displacement"]
+    return Reference(runs[0], fine, elements, label, step, mesh, changes)
 
 
-def _row(scene, setting, reference, min_time):
+def _errors(response, reference):
+    out = {}
+    for quantity in QUANTITIES:
+        peak, rms = compare(response, reference.response, quantity)
+        ref_peak, ref_rms = reference.error_of(quantity)
+        out.update({f"error_peak_{quantity}": peak, f"error_rms_{quantity}": rms,
+                    f"reference_error_peak_{quantity}": ref_peak, f"reference_error_rms_{quantity}": ref_rms})
+    return out
+
+
+def _row(scene, setting, reference, min_time, budget=None):
     state = scene.state(setting.refinement, setting.formulation)
     limit = scene.critical_step(setting.refinement, setting.formulation)
     explicit = setting.integrator == "central-difference"
     dt = setting.critical_fraction * limit if explicit else setting.dt
-    response, seconds = measure(scene, setting, dt, min_time, reference.response.dt)
-    peak, rms = compare(response, reference.response)
+    m = measure(scene, setting, dt, min_time, reference.response.dt, budget)
     n = state.model.n_coordinates
+    ran = m.response is not None
+    status = m.response.outcome if ran else SKIPPED.format(seconds=m.predicted, budget=budget)
     return {
         "formulation": setting.formulation, "integrator": setting.integrator, "dt": dt,
         "elements": state.model.n_elements, "refinement": setting.refinement,
         "modes": min(setting.modes, n) if setting.integrator == "modal" else 0, "steps": scene.n_steps(dt),
-        "seconds_per_run": seconds, "stable": response.ok and not (explicit and dt > limit),
-        "status": response.outcome, "error_peak_displacement": peak, "error_rms_displacement": rms,
-        "reference": reference.label, "reference_error_peak_displacement": reference.error[0],
-        "reference_error_rms_displacement": reference.error[1], "critical_step": limit,
+        "seconds_per_run": m.seconds_per_run, "stable": ran and m.response.ok and not (explicit and dt > limit),
+        "status": status, "reference": reference.label, "critical_step": limit,
+        **_errors(m.response, reference), "predicted_seconds": m.predicted, "measured_seconds": m.measured,
     }
 
 
@@ -294,7 +398,7 @@ def run_study(campaign_file, progress=None) -> Study:
         progress(1, total)
     rows = []
     for i, setting in enumerate(settings):
-        rows.append(_row(scene, setting, reference, spec.min_time))
+        rows.append(_row(scene, setting, reference, spec.min_time, spec.budget_seconds))
         if progress:
             progress(i + 2, total)
     table = pd.DataFrame(rows)

@@ -32,6 +32,16 @@ VARIABLES = {  # column: (units, long_name)
     "reference_error_rms_displacement": ("1", "upper estimate of the reference's own RMS displacement error"),
     "critical_step": ("s", "critical central-difference step of this mesh and formulation"),
     "pareto": ("1", "on the Pareto front: no stable setting is both faster and more accurate (peak)"),
+    "error_peak_acceleration": ("1", "relative error of the peak absolute acceleration against the reference, worst component"),
+    "error_rms_acceleration": ("1", "RMS absolute acceleration error over time relative to the RMS of the reference's about its initial value"),
+    "error_peak_reaction": ("1", "relative error of the peak support reaction against the reference, worst component"),
+    "error_rms_reaction": ("1", "RMS support reaction error over time relative to the RMS of the reference's about its initial value"),
+    "reference_error_peak_acceleration": ("1", "upper estimate of the reference's own peak acceleration error"),
+    "reference_error_rms_acceleration": ("1", "upper estimate of the reference's own RMS acceleration error"),
+    "reference_error_peak_reaction": ("1", "upper estimate of the reference's own peak reaction error"),
+    "reference_error_rms_reaction": ("1", "upper estimate of the reference's own RMS reaction error"),
+    "predicted_seconds": ("s", "wall time of the setting's measurement (run and timed batches) predicted by a probe"),
+    "measured_seconds": ("s", "measured wall time of the setting's measurement (NaN: skipped)"),
 }
 """Units and long name of every column of the study table."""
 
@@ -60,7 +70,9 @@ def _attrs(study):
         "rayleigh_beta": scene.beta,
         "nodes": ", ".join(scene.nodes),
         "scene": "variant 0, first damping entry, first scale, first [study] records records; "
-                 "displacement relative to the ground at the output nodes, every step",
+                 "displacement relative to the ground and absolute acceleration at the output nodes, "
+                 "support reactions, every step",
+        "budget": scene.spec.budget,
     }
 
 
