@@ -298,6 +298,8 @@ def study(
         help="Folder for study.csv, study.nc and pareto.png (default: a folder <name>-study beside the "
              "campaign's \\[output] path, e.g. results/portal-study for results/portal.nc)."),
     quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar."),
+    budget: Optional[float] = typer.Option(None, "--budget", min=0, help="Seconds a setting may take in all, instead of \\[study] budget (0: no budget); a setting predicted above it is skipped."),
+    departure: Optional[float] = typer.Option(None, "--departure", min=0, max=1, help="Also find the scale at which linear and pdelta depart from ancf by this fraction in peak drift (or displacement), e.g. 0.05; instead of \\[study] departure."),
 ):
     """Measure the speed/accuracy trade of the campaign's scene over formulations, integrators, steps and meshes.
 
@@ -322,19 +324,43 @@ def study(
                 bar.total = total
                 bar.update(done - bar.n)
 
-        result = run_study(cf, progress=progress)
+        result = run_study(cf, progress=progress, budget=budget, departure=departure)
         if bar is not None:
             bar.close()
-        write_study(result, folder)
+        written = write_study(result, folder)
     except SeisframeError as error:
         _fail(error)
+    typer.echo(_study_lines(result, folder, written))
+
+
+def _study_lines(result, folder, written):
+    """What `seisframe study` prints: the files, the skipped settings, the Pareto front, the departures."""
     table = result.table
-    typer.echo(f"wrote {folder}/study.csv, study.nc, pareto.png: {len(table)} settings, "
-               f"{int(table['stable'].sum())} stable; errors against {result.reference.label}")
+    skipped = table[table["status"].str.startswith("skipped")]
+    lines = [f"wrote {folder}/{', '.join(p.name for p in written)}: {len(table)} settings, "
+             f"{int(table['stable'].sum())} stable, {len(skipped)} skipped; errors against {result.reference.label}"]
+    for _, row in skipped.iterrows():
+        lines.append(f"  skipped: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
+                     f"elements={row['elements']}: {row['status'].removeprefix('skipped ')}")
     for _, row in table[table["pareto"]].sort_values("seconds_per_run").iterrows():
-        typer.echo(f"  pareto: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
-                   f"elements={row['elements']}: {row['seconds_per_run'] * 1e3:.3g} ms a run, "
-                   f"peak error {row['error_peak_displacement']:.2g}")
+        lines.append(f"  pareto: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
+                     f"elements={row['elements']}: {row['seconds_per_run'] * 1e3:.3g} ms a run, peak error "
+                     f"{row['error_peak_displacement']:.2g} (acceleration {row['error_peak_acceleration']:.2g}, "
+                     f"reaction {row['error_peak_reaction']:.2g})")
+    for d in result.departures:
+        lines.append(_departure_line(d))
+    return "\n".join(lines)
+
+
+def _departure_line(d):
+    """One departure in words."""
+    head = f"  departure: {d.formulation}'s {d.measure} departs from ancf's by {d.threshold:.3g}"
+    if not np.isfinite(d.multiplier):
+        return f"{head}: not up to {d.below:.4g} x the scene's scale ({d.difference_below:.2g} there)"
+    if not np.isfinite(d.below):
+        return f"{head} already at {d.multiplier:.4g} x the scene's scale ({d.difference:.2g})"
+    return (f"{head} at {d.multiplier:.4g} x the scene's scale (PGA {d.pga:.4g} m/s^2; {d.difference:.3g} there, "
+            f"{d.difference_below:.3g} at {d.below:.4g} x)")
 
 
 @app.command()

@@ -250,3 +250,123 @@ def test_cli_writes_beside_the_output_path(tmp_path):
     assert "1 settings, 1 stable" in result.stdout
     table = pd.read_csv(folder / "study.csv")
     assert len(table) == 1 and table.stable.all() and math.isfinite(table.error_peak_displacement[0])
+
+
+# ----------------------------------------------------------------------------- acceleration and reactions
+
+def test_acceleration_and_reaction_errors_shrink_at_second_order(study):
+    """Newmark's average acceleration is second order in acceleration and (through them) in the
+    support reactions as well as in displacement."""
+    _, result, _ = study
+    for quantity in ("acceleration", "reaction"):
+        newmark = rows(result.table, formulation="linear", integrator="newmark")
+        dt, rms = newmark.dt.to_numpy(), newmark[f"error_rms_{quantity}"].to_numpy()
+        slope = np.polyfit(np.log(dt), np.log(rms), 1)[0]
+        assert 1.7 < slope < 2.3, (quantity, slope, rms)
+        peak = newmark[f"error_peak_{quantity}"].to_numpy()
+        assert peak[0] < peak[-1], (quantity, peak)
+        estimate = result.table[f"reference_error_rms_{quantity}"].iloc[0]
+        assert 0 < estimate < 0.1 * rms.min()
+
+
+def test_the_scene_records_what_a_run_records(tmp_path):
+    """The scene's acceleration is absolute and its reactions those of `seisframe run`: the peaks of
+    one setting's histories are a campaign's peak_acceleration and peak_reaction of the same run."""
+    from campaigns import run_dataset
+
+    tiny = '[study]\nformulations = ["linear"]\nintegrators = ["newmark"]\ndt = [0.004]\nrefinement = [1]\n'
+    campaign = load_campaign(write_campaign(tmp_path, tiny))
+    scene = prepare_scene(campaign)
+    response = simulate(scene, "linear", "newmark", 1, 0.004)
+    path = tmp_path / "campaign.toml"
+    path.write_text(path.read_text().replace('[analysis]\ndt = 0.001', '[analysis]\nformulation = "linear"\ndt = 0.004')
+                    .replace('nodes = ["B"]', 'nodes = ["B"]\nquantities = ["displacement", "acceleration", "reaction"]'))
+    ds = run_dataset(load_campaign(path))
+    peak_a = ds.peak_acceleration.values.reshape(-1)
+    peak_r = ds.peak_reaction.values.reshape(-1)
+    assert len(peak_a) == 2 and np.isfinite(peak_r).sum() >= 2
+    np.testing.assert_allclose(np.abs(response.acceleration[0]).max(axis=0), peak_a, rtol=1e-9)
+    np.testing.assert_allclose(np.abs(response.reaction[0]).max(axis=0), peak_r[np.isfinite(peak_r)], rtol=1e-9)
+
+
+# ----------------------------------------------------------------------------- the budget
+
+EXPENSIVE = """
+[study]
+formulations = ["ancf", "linear"]
+integrators = ["newmark", "central-difference"]
+dt = [0.004]
+refinement = [1, 16]
+min_time = 0.001
+budget = 0.5
+"""
+
+
+def test_a_budget_skips_the_settings_predicted_above_it(tmp_path):
+    # central difference on 32 elements: a critical step ~1/250 of that of 2 (the highest frequency
+    # goes as the elements squared), ~16 times the work a step: several seconds; Newmark on 2
+    # elements ~ a millisecond
+    result = run_cli("study", write_campaign(tmp_path, EXPENSIVE))
+    assert result.exit_code == 0, result.output
+    table = pd.read_csv(tmp_path / "results" / "out-study" / "study.csv")
+    skipped = table.status.str.startswith("skipped (predicted")
+    expensive = (table.integrator == "central-difference") & (table.elements == 32)
+    cheap = (table.integrator == "newmark") & (table.elements == 2)
+    assert skipped[expensive].all() and not skipped[cheap].any(), table[["integrator", "elements", "status"]]
+    assert (table.predicted_seconds[skipped] > 0.5).all() and table.measured_seconds[skipped].isna().all()
+    for name in ("error_peak_displacement", "error_peak_acceleration", "error_peak_reaction", "seconds_per_run"):
+        assert table[name][skipped].isna().all()
+    assert not table.stable[skipped].any() and not table.pareto[skipped].any()
+    assert f"{int(skipped.sum())} skipped" in result.stdout
+    assert result.stdout.count("  skipped: ") == skipped.sum()
+    assert "skipped: ancf central-difference" in result.stdout or "skipped: linear central-difference" in result.stdout
+
+
+def test_without_a_budget_nothing_is_skipped(study):
+    _, result, _ = study  # the default budget (5 s) is far above every setting of the small scene
+    assert not result.table.status.str.startswith("skipped").any()
+
+
+def test_the_prediction_is_within_a_factor_of_three_of_the_measured_time(tmp_path):
+    """Runs of 2000 steps (tens of ms) and timed batches of 50 ms: a prediction of the steps alone
+    (or of the batches alone) would be several times off."""
+    grid = ('[study]\nformulations = ["ancf", "linear"]\nintegrators = ["newmark", "hht", "modal"]\n'
+            'dt = [0.001]\nrefinement = [2]\nmodes = [3]\nmin_time = 0.05\nduration = 2.0\nbudget = 0\n')
+    result = run_study(load_campaign(write_campaign(tmp_path, grid)))
+    table = result.table
+    assert len(table) == 5 and (table.status == "ok").all()
+    ratio = table.measured_seconds / table.predicted_seconds
+    assert ((ratio > 1 / 3) & (ratio < 3)).all(), table[["formulation", "integrator", "predicted_seconds",
+                                                         "measured_seconds"]]
+
+
+# ----------------------------------------------------------------------------- the departure scale
+
+@pytest.mark.filterwarnings("ignore::seisframe.config.ImplausibleValueWarning")  # 20 g pulses, on purpose
+def test_the_departure_scale_brackets_the_threshold(tmp_path):
+    """linear departs from ancf as u/L grows (the difference is of the order of u/L, proportional to
+    the record's scale at these amplitudes): the multiplier found is where a direct comparison of the
+    two, 3 % above and below it, crosses 5 %, and near 0.05 / (the difference at the scene's scale)."""
+    grid = '[study]\nformulations = ["ancf", "linear"]\nintegrators = ["newmark"]\ndt = [0.004]\nrefinement = [1]\n' \
+           'min_time = 0.001\ndeparture = 0.05\n'
+    campaign = load_campaign(write_campaign(tmp_path, grid))
+    result = run_study(campaign)
+    (d,) = result.departures
+    assert d.formulation == "linear" and d.measure == "peak displacement" and d.threshold == 0.05
+    assert d.below < d.multiplier <= d.below * 2 ** (1 / 16) and d.difference_below < 0.05 <= d.difference
+
+    def difference(multiplier):
+        folder = tmp_path / f"m{multiplier:.6g}"
+        folder.mkdir()
+        scene = prepare_scene(load_campaign(write_campaign(folder, grid, amplitude=0.5 * multiplier)))
+        runs = [simulate(scene, f, "newmark", 1, 0.004) for f in ("linear", "ancf")]
+        return history_errors(0.004, runs[0].displacement[0], 0.004, runs[1].displacement[0])[0]
+
+    assert difference(d.multiplier * 1.03) > 0.05 > difference(d.multiplier / 1.03)
+    assert d.multiplier == pytest.approx(0.05 / difference(1.0), rel=0.3)
+    assert d.factor == pytest.approx(d.multiplier) and d.pga == pytest.approx(0.5 * d.multiplier, rel=0.02)
+    files = write_study(result, tmp_path / "out")
+    departure = pd.read_csv(files[-1])
+    assert files[-1].name == "departure.csv" and departure.departure_multiplier[0] == pytest.approx(d.multiplier)
+    with xr.open_dataset(files[1]) as ds:
+        assert ds.departure_multiplier.attrs["units"] == "1" and ds.departure_pga.values[0] == pytest.approx(d.pga)

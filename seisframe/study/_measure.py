@@ -13,6 +13,7 @@ from .._errors import SeisframeError
 from ..solvers import make_outputs, run_many
 from ..vocabulary import OK
 from ._budget import predicted_seconds, probe
+from ._departure import find_departures
 from ._grid import expand_settings, study_steps
 from ._plot import pareto_front
 from ._scene import prepare_scene
@@ -125,11 +126,13 @@ class Reference:
 
 @dataclass
 class Study:
-    """The outcome of a study: its table (one row a setting), its reference and its scene."""
+    """The outcome of a study: its table (one row a setting), its reference, its scene, and where
+    asked (``[study] departure``) the departures of the small-displacement models from ancf."""
 
     table: pd.DataFrame
     reference: Reference
     scene: object
+    departures: list = field(default_factory=list)
 
 
 def _runner(scene, formulation, integrator, refinement, dt, modes=0, workers=1, every=1):
@@ -374,7 +377,7 @@ def _row(scene, setting, reference, min_time, budget=None):
     }
 
 
-def run_study(campaign_file, progress=None) -> Study:
+def run_study(campaign_file, progress=None, budget=None, departure=None) -> Study:
     """Measure every setting of a campaign's ``[study]`` grid on its scene.
 
     Parameters
@@ -382,6 +385,11 @@ def run_study(campaign_file, progress=None) -> Study:
     campaign_file : seisframe.config.CampaignFile
     progress : callable, optional
         Called with (done, total) after the reference and after each setting.
+    budget : float, optional
+        s, instead of ``[study] budget`` (0: no budget).
+    departure : float, optional
+        Instead of ``[study] departure``: the relative difference of `linear`'s and `pdelta`'s peaks
+        from `ancf`'s whose scale is searched for (`seisframe.study.find_departures`).
 
     Returns
     -------
@@ -396,11 +404,18 @@ def run_study(campaign_file, progress=None) -> Study:
     reference = reference_solution(scene, study_steps(spec, scene.base_dt), spec.refinement)
     if progress:
         progress(1, total)
+    budget = spec.budget_seconds if budget is None else (budget or None)
     rows = []
     for i, setting in enumerate(settings):
-        rows.append(_row(scene, setting, reference, spec.min_time, spec.budget_seconds))
+        rows.append(_row(scene, setting, reference, spec.min_time, budget))
         if progress:
             progress(i + 2, total)
     table = pd.DataFrame(rows)
     table["pareto"] = pareto_front(table, reference.error[0])
-    return Study(table[COLUMNS], reference, scene)
+    threshold = spec.departure if departure is None else departure
+    departures = []
+    if threshold:
+        formulations = [f for f in ("linear", "pdelta") if f in spec.formulations] or ["linear", "pdelta"]
+        departures = find_departures(scene, threshold, min(study_steps(spec, scene.base_dt)),
+                                     max(spec.refinement), formulations)
+    return Study(table[COLUMNS], reference, scene, departures)

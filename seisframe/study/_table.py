@@ -12,7 +12,7 @@ from .._errors import SeisframeError
 from ..store import write_dataset
 from ._plot import plot_pareto
 
-__all__ = ["VARIABLES", "study_dataset", "write_study", "default_folder"]
+__all__ = ["VARIABLES", "DEPARTURE_VARIABLES", "study_dataset", "departure_table", "write_study", "default_folder"]
 
 VARIABLES = {  # column: (units, long_name)
     "formulation": ("1", "formulation: ancf (large displacement) or linear"),
@@ -45,6 +45,19 @@ VARIABLES = {  # column: (units, long_name)
 }
 """Units and long name of every column of the study table."""
 
+DEPARTURE_VARIABLES = {  # column: (units, long_name)
+    "departure_formulation": ("1", "the small-displacement formulation compared with ancf"),
+    "departure_measure": ("1", "what is compared: peak drift ratio, or peak displacement (worst component)"),
+    "departure_threshold": ("1", "the relative difference of the peaks searched for"),
+    "departure_multiplier": ("1", "smallest multiplier of the scene's scale found with the difference at the threshold or above (NaN: none)"),
+    "departure_difference": ("1", "relative difference of the peaks from ancf's at that multiplier"),
+    "departure_below": ("1", "largest multiplier found below the threshold (NaN: none)"),
+    "departure_difference_below": ("1", "relative difference of the peaks from ancf's there"),
+    "departure_factor": ("1", "the departure multiplier as a factor on the unscaled record"),
+    "departure_pga": ("m/s2", "PGA of the record on the study's finest step at the departure multiplier"),
+}
+"""Units and long name of every column of departure.csv (and variable of study.nc along `departure`)."""
+
 STRINGS = ("formulation", "integrator", "status", "reference")
 
 
@@ -76,6 +89,23 @@ def _attrs(study):
     }
 
 
+def departure_table(study):
+    """The departures as a table: one row a formulation, the columns of DEPARTURE_VARIABLES."""
+    import pandas as pd
+
+    fields = [name.removeprefix("departure_") for name in DEPARTURE_VARIABLES]
+    return pd.DataFrame([[getattr(d, f) for f in fields] for d in study.departures],
+                        columns=list(DEPARTURE_VARIABLES))
+
+
+def _departure_variables(study, ds):
+    table = departure_table(study)
+    for name, (units, long_name) in DEPARTURE_VARIABLES.items():
+        values = table[name].to_numpy()
+        values = values.astype(str).astype(object) if values.dtype == object else values.astype(float)
+        ds[name] = ("departure", values, {"units": units, "long_name": long_name})
+
+
 def study_dataset(study) -> xr.Dataset:
     """The study table as an xarray Dataset along ``setting``, units and long_name on every variable."""
     table = study.table
@@ -87,6 +117,8 @@ def study_dataset(study) -> xr.Dataset:
         if name not in coords:
             units, long_name = VARIABLES[name]
             ds[name] = ("setting", _variable(table, name), {"units": units, "long_name": long_name})
+    if study.departures:
+        _departure_variables(study, ds)
     return ds
 
 
@@ -101,12 +133,13 @@ def _atomic(path, write):
 
 
 def write_study(study, folder):
-    """Write ``study.csv``, ``study.nc`` and ``pareto.png`` into a folder (made if need be).
+    """Write ``study.csv``, ``study.nc`` and ``pareto.png`` into a folder (made if need be), and
+    ``departure.csv`` when the study searched for departures.
 
     Returns
     -------
     list of Path
-        The three files.
+        The files.
     """
     folder = Path(folder)
     try:
@@ -121,4 +154,8 @@ def write_study(study, folder):
     csv = _atomic(folder / "study.csv", lambda tmp: study.table.to_csv(tmp, index=False, float_format="%.6g"))
     title = f"{study.scene.campaign.title or 'study'}\nerrors against {study.reference.label}"
     png = _atomic(folder / "pareto.png", lambda tmp: plot_pareto(study.table, tmp, study.reference.error[0], title))
-    return [csv, nc, png]
+    written = [csv, nc, png]
+    if study.departures:
+        table = departure_table(study)
+        written.append(_atomic(folder / "departure.csv", lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g")))
+    return written
