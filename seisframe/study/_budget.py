@@ -40,17 +40,28 @@ def _timed(call, argument):
     return time.perf_counter() - start
 
 
-def probe(run, ground):
+def _fit(t_short, short, t_long, steps):
+    if steps <= short:
+        return Cost(0.0, t_long / max(steps, 1))
+    per_step = max(t_long - t_short, 0.0) / (steps - short)
+    return Cost(max(t_short - short * per_step, 0.0), per_step)
+
+
+def probe(run, ground, enough=None):
     """Time a setting's runner on the first record's first steps, its kernels compiled.
 
-    Two timed calls, of 2 steps and of `PROBE_STEPS` (or more, until one lasts `PROBE_TIME`),
-    give the time a call spends whatever its steps and the time of a step.
+    Two timed calls, of 2 steps and of `PROBE_STEPS`, give the time a call spends whatever its
+    steps and the time of a step. While the steps' part of the longer call is not resolved (shorter
+    than `PROBE_TIME` or than the 2-step call: the setup's noise would swamp it) and the fit is not
+    `enough`, the longer call is made again on 8 times the steps (up to the scene's).
 
     Parameters
     ----------
     run : callable
         Takes ground accelerations (n_records, n_steps + 1), m/s^2, and runs them.
     ground : ndarray (n_records, n_steps + 1)
+    enough : callable, optional
+        Cost -> bool: the fit decides what it is for (e.g. it is well within a budget).
 
     Returns
     -------
@@ -63,13 +74,13 @@ def probe(run, ground):
     t_short = _timed(run, first[:, : short + 1])
     steps = min(max(PROBE_STEPS, short + 1), n_steps)
     t_long = _timed(run, first[:, : steps + 1])
-    while t_long < PROBE_TIME and steps < n_steps:
-        steps = min(4 * steps, n_steps)
+    cost = _fit(t_short, short, t_long, steps)
+    while (steps < n_steps and t_long - t_short < max(PROBE_TIME, t_short)
+           and not (enough is not None and enough(cost))):
+        steps = min(8 * steps, n_steps)
         t_long = _timed(run, first[:, : steps + 1])
-    if steps <= short:
-        return Cost(0.0, t_long / max(steps, 1))
-    per_step = max(t_long - t_short, 0.0) / (steps - short)
-    return Cost(max(t_short - short * per_step, 0.0), per_step)
+        cost = _fit(t_short, short, t_long, steps)
+    return cost
 
 
 def predicted_seconds(cost, n_steps, n_records, min_time, repeats):

@@ -225,7 +225,11 @@ def measure(scene, setting, dt, min_time, record_step=0.0, budget=None) -> Measu
     run = _runner(scene, setting.formulation, setting.integrator, setting.refinement, dt, setting.modes,
                   every=every)
     ground = scene.ground(dt)
-    predicted = predicted_seconds(probe(run, ground), ground.shape[1] - 1, ground.shape[0], min_time, REPEATS)
+    n_steps, n_records = ground.shape[1] - 1, ground.shape[0]
+
+    def within(cost):  # well within the budget: no need to resolve the cost of a step further
+        return budget is not None and predicted_seconds(cost, n_steps, n_records, min_time, REPEATS) <= budget / 3
+    predicted = predicted_seconds(probe(run, ground, within), n_steps, n_records, min_time, REPEATS)
     if budget is not None and predicted > budget:
         return Measurement(None, math.nan, predicted, math.nan)
     start = time.perf_counter()
