@@ -51,9 +51,9 @@ def probe(run, ground, enough=None):
     """Time a setting's runner on the first record's first steps, its kernels compiled.
 
     Two timed calls, of 2 steps and of `PROBE_STEPS`, give the time a call spends whatever its
-    steps and the time of a step. While the steps' part of the longer call is not resolved (shorter
-    than `PROBE_TIME` or than the 2-step call: the setup's noise would swamp it) and the fit is not
-    `enough`, the longer call is made again on 8 times the steps (up to the scene's).
+    steps and the time of a step. While the steps' part of the longer call is shorter than
+    `PROBE_TIME`, or shorter than the 2-step call (the setup's noise would swamp it) and the fit is
+    not `enough`, the longer call is made again on 8 times the steps (up to the scene's).
 
     Parameters
     ----------
@@ -75,8 +75,8 @@ def probe(run, ground, enough=None):
     steps = min(max(PROBE_STEPS, short + 1), n_steps)
     t_long = _timed(run, first[:, : steps + 1])
     cost = _fit(t_short, short, t_long, steps)
-    while (steps < n_steps and t_long - t_short < max(PROBE_TIME, t_short)
-           and not (enough is not None and enough(cost))):
+    while steps < n_steps and (t_long - t_short < PROBE_TIME
+                               or (t_long - t_short < t_short and not (enough is not None and enough(cost)))):
         steps = min(8 * steps, n_steps)
         t_long = _timed(run, first[:, : steps + 1])
         cost = _fit(t_short, short, t_long, steps)
