@@ -12,7 +12,7 @@ from .._errors import SeisframeError
 from ..store import write_dataset
 from ._plot import plot_pareto
 
-__all__ = ["VARIABLES", "study_dataset", "write_study", "default_folder"]
+__all__ = ["VARIABLES", "DEPARTURE_VARIABLES", "study_dataset", "departure_table", "write_study", "default_folder"]
 
 VARIABLES = {  # column: (units, long_name)
     "formulation": ("1", "formulation: ancf (large displacement) or linear"),
@@ -32,8 +32,31 @@ VARIABLES = {  # column: (units, long_name)
     "reference_error_rms_displacement": ("1", "upper estimate of the reference's own RMS displacement error"),
     "critical_step": ("s", "critical central-difference step of this mesh and formulation"),
     "pareto": ("1", "on the Pareto front: no stable setting is both faster and more accurate (peak)"),
+    "error_peak_acceleration": ("1", "relative error of the peak absolute acceleration against the reference, worst component"),
+    "error_rms_acceleration": ("1", "RMS absolute acceleration error over time relative to the RMS of the reference's about its initial value"),
+    "error_peak_reaction": ("1", "relative error of the peak support reaction against the reference, worst component"),
+    "error_rms_reaction": ("1", "RMS support reaction error over time relative to the RMS of the reference's about its initial value"),
+    "reference_error_peak_acceleration": ("1", "upper estimate of the reference's own peak acceleration error"),
+    "reference_error_rms_acceleration": ("1", "upper estimate of the reference's own RMS acceleration error"),
+    "reference_error_peak_reaction": ("1", "upper estimate of the reference's own peak reaction error"),
+    "reference_error_rms_reaction": ("1", "upper estimate of the reference's own RMS reaction error"),
+    "predicted_seconds": ("s", "wall time of the setting's measurement (run and timed batches) predicted by a probe"),
+    "measured_seconds": ("s", "measured wall time of the setting's measurement (NaN: skipped)"),
 }
 """Units and long name of every column of the study table."""
+
+DEPARTURE_VARIABLES = {  # column: (units, long_name)
+    "departure_formulation": ("1", "the small-displacement formulation compared with ancf"),
+    "departure_measure": ("1", "what is compared: peak drift ratio, or peak displacement (worst component)"),
+    "departure_threshold": ("1", "the relative difference of the peaks searched for"),
+    "departure_multiplier": ("1", "smallest multiplier of the scene's scale found with the difference at the threshold or above (NaN: none)"),
+    "departure_difference": ("1", "relative difference of the peaks from ancf's at that multiplier"),
+    "departure_below": ("1", "largest multiplier found below the threshold (NaN: none)"),
+    "departure_difference_below": ("1", "relative difference of the peaks from ancf's there"),
+    "departure_factor": ("1", "the departure multiplier as a factor on the unscaled record"),
+    "departure_pga": ("m/s2", "PGA of the record on the study's finest step at the departure multiplier"),
+}
+"""Units and long name of every column of departure.csv (and variable of study.nc along `departure`)."""
 
 STRINGS = ("formulation", "integrator", "status", "reference")
 
@@ -60,8 +83,27 @@ def _attrs(study):
         "rayleigh_beta": scene.beta,
         "nodes": ", ".join(scene.nodes),
         "scene": "variant 0, first damping entry, first scale, first [study] records records; "
-                 "displacement relative to the ground at the output nodes, every step",
+                 "displacement relative to the ground and absolute acceleration at the output nodes, "
+                 "support reactions, every step",
+        "budget": scene.spec.budget,
     }
+
+
+def departure_table(study):
+    """The departures as a table: one row a formulation, the columns of DEPARTURE_VARIABLES."""
+    import pandas as pd
+
+    fields = [name.removeprefix("departure_") for name in DEPARTURE_VARIABLES]
+    return pd.DataFrame([[getattr(d, f) for f in fields] for d in study.departures],
+                        columns=list(DEPARTURE_VARIABLES))
+
+
+def _departure_variables(study, ds):
+    table = departure_table(study)
+    for name, (units, long_name) in DEPARTURE_VARIABLES.items():
+        values = table[name].to_numpy()
+        values = values.astype(str).astype(object) if values.dtype == object else values.astype(float)
+        ds[name] = ("departure", values, {"units": units, "long_name": long_name})
 
 
 def study_dataset(study) -> xr.Dataset:
@@ -75,6 +117,8 @@ def study_dataset(study) -> xr.Dataset:
         if name not in coords:
             units, long_name = VARIABLES[name]
             ds[name] = ("setting", _variable(table, name), {"units": units, "long_name": long_name})
+    if study.departures:
+        _departure_variables(study, ds)
     return ds
 
 
@@ -89,12 +133,13 @@ def _atomic(path, write):
 
 
 def write_study(study, folder):
-    """Write ``study.csv``, ``study.nc`` and ``pareto.png`` into a folder (made if need be).
+    """Write ``study.csv``, ``study.nc`` and ``pareto.png`` into a folder (made if need be), and
+    ``departure.csv`` when the study searched for departures.
 
     Returns
     -------
     list of Path
-        The three files.
+        The files.
     """
     folder = Path(folder)
     try:
@@ -109,4 +154,8 @@ def write_study(study, folder):
     csv = _atomic(folder / "study.csv", lambda tmp: study.table.to_csv(tmp, index=False, float_format="%.6g"))
     title = f"{study.scene.campaign.title or 'study'}\nerrors against {study.reference.label}"
     png = _atomic(folder / "pareto.png", lambda tmp: plot_pareto(study.table, tmp, study.reference.error[0], title))
-    return [csv, nc, png]
+    written = [csv, nc, png]
+    if study.departures:
+        table = departure_table(study)
+        written.append(_atomic(folder / "departure.csv", lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g")))
+    return written
