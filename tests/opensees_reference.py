@@ -13,12 +13,15 @@ Frame description (SI units)::
       "supports": {"A": "fixed", "D": "pinned"},   # fixed | pinned | roller
       "hinges":   [],          # nodes where members meet through a pin
       "masses":   {"B": 500.0},  # lumped translational mass, kg (x and y)
+      "transformation": "Linear",  # optional: "Linear" (default) or "PDelta"
     }
 
 Model conventions
 -----------------
 * Each member is split into ``elements`` equal ``elasticBeamColumn``
-  elements with a ``Linear`` geomTransf and ``-mass rho*A -cMass``.  The
+  elements with a ``Linear`` geomTransf (``"transformation": "PDelta"``:
+  the ``PDelta`` one, the geometric stiffness of the axial forces, e.g.
+  of gravity) and ``-mass rho*A -cMass``.  The
   OpenSees consistent mass matrix of ElasticBeam2d contains the axial
   consistent terms (140/70 over 420) and the cubic-Hermite transverse terms
   (156, 22L, 54, -13L, 4L^2, -3L^2 over 420); no rotary inertia.
@@ -33,7 +36,7 @@ Model conventions
 * Equations: ``BandGeneral`` system, ``RCM`` numberer.
 * Transient: base acceleration in x from a ``Path`` timeSeries
   (``-dt dt -values ag``, i.e. ag[k] at t = k*dt, linear in between),
-  ``Newmark 0.5 0.25`` (average acceleration), ``Linear`` algorithm,
+  ``Newmark 0.5 0.25`` (average acceleration), ``Linear`` algorithm (``Newton`` with ``PDelta``),
   ``analyze(1, dt)`` n_steps times.  Displacements are relative to the
   ground.  OpenSees starts from zero displacement, velocity *and
   acceleration*: the initial acceleration is not solved from equilibrium.
@@ -96,7 +99,10 @@ def build(frame: dict) -> dict:
 
     ops.wipe()
     ops.model("basic", "-ndm", 2, "-ndf", 3)
-    ops.geomTransf("Linear", _TRANSF)
+    transformation = frame.get("transformation", "Linear")
+    if transformation not in ("Linear", "PDelta"):
+        raise ValueError(f"transformation must be 'Linear' or 'PDelta', not {transformation!r}")
+    ops.geomTransf(transformation, _TRANSF)
 
     tags: dict[str, int] = {}
     next_tag = 1
@@ -169,7 +175,7 @@ def build(frame: dict) -> dict:
         ops.mass(tags[name], float(m), float(m), 0.0)
 
     constraints = "Transformation" if equal else "Plain"
-    return {"tags": tags, "elements": elements, "constraints": constraints}
+    return {"tags": tags, "elements": elements, "constraints": constraints, "transformation": transformation}
 
 
 def element_mass(m_len: float, L: float, c: float, s: float) -> np.ndarray:
@@ -237,6 +243,13 @@ def frequencies(frame: dict, n_modes: int) -> np.ndarray:
     return out
 
 
+def _algorithm(info: dict) -> str:
+    """``Linear`` for a linear model; ``Newton`` with the P-Delta transformation, whose geometric
+    stiffness follows the axial forces (a single linear step would leave its gravity state out of
+    equilibrium, and the frame would vibrate about it)."""
+    return "Newton" if info["transformation"] == "PDelta" else "Linear"
+
+
 def _apply_gravity(info: dict, masses: dict, g: float) -> None:
     ops.timeSeries("Constant", 100)
     ops.pattern("Plain", 100, 100)
@@ -247,8 +260,8 @@ def _apply_gravity(info: dict, masses: dict, g: float) -> None:
     for name, m in masses.items():
         ops.load(info["tags"][name], 0.0, -float(m) * g, 0.0)
     _setup_system(info["constraints"])
-    ops.test("NormDispIncr", 1e-12, 10)
-    ops.algorithm("Linear")
+    ops.test("NormDispIncr", 1e-12, 20)
+    ops.algorithm(_algorithm(info))
     ops.integrator("LoadControl", 1.0)
     ops.analysis("Static")
     if ops.analyze(1) != 0:
@@ -323,7 +336,10 @@ def linear_ground_motion(frame: dict, ag, dt: float, n_steps: int, *,
     ops.rayleigh(float(alpha), float(beta), 0.0, 0.0)
 
     _setup_system(info["constraints"])
-    if factor_once:
+    if _algorithm(info) == "Newton":
+        ops.test("NormDispIncr", 1e-12, 20)
+        ops.algorithm("Newton")
+    elif factor_once:
         ops.algorithm("Linear", "-factorOnce")
     else:
         ops.algorithm("Linear")
