@@ -262,6 +262,7 @@ def plot(
     quantity: str = typer.Option("displacement", "--quantity", help="history, ida, fragility: displacement | velocity | acceleration | reaction (ida, fragility: any peak_* of the result)."),
     node: Optional[str] = typer.Option(None, "--node", help="history, ida, fragility: the node (default: the largest peak)."),
     support: Optional[str] = typer.Option(None, "--support", help="history, ida of reaction: the support (default: the largest peak)."),
+    drift: Optional[str] = typer.Option(None, "--drift", help="history, ida, fragility of drift_ratio: the pair, upper-lower (default: history the largest peak, ida and fragility the largest over the pairs)."),
     axis: str = typer.Option("x", "--axis", help="history, ida: the component, x | y."),
     variant: Optional[int] = typer.Option(None, "--variant", help="The variant index (default 0)."),
     damping: Optional[float] = typer.Option(None, "--damping", help="The damping ratio, as in the result (default the first)."),
@@ -276,7 +277,7 @@ def plot(
     fps: float = typer.Option(20.0, "--fps", min=0.1, help="animate: frames a second."),
     magnify: Optional[float] = typer.Option(None, "--magnify", help="shape, modes, animate: the drawing factor, 1 = true scale (default shape: true scale, or the largest displacement at 10 % of the frame when smaller; modes 15 %)."),
     count: int = typer.Option(4, "--count", help="modes: how many modes."),
-    measure: str = typer.Option("auto", "--measure", help="ida, fragility: the intensity measure, auto (the scale's kind) | pga | pgv | pgd | arias_intensity | cav | sa | sa_t1."),
+    measure: str = typer.Option("auto", "--measure", help="ida, fragility: the intensity measure, auto (the scale's kind) | pga | pgv | pgd | arias_intensity | significant_duration | cav | sa | sa_t1."),
     limit: Optional[float] = typer.Option(None, "--limit", help="fragility: the limit of the peak response, in its units."),
     method: str = typer.Option("stripes", "--method", help="fragility: stripes (binomial counts per level) | ida (each record's capacity)."),
     size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
@@ -286,7 +287,7 @@ def plot(
 
     try:
         options = PlotOptions(
-            quantity=quantity, node=node, support=support, axis=axis, all_records=all_records, time=time,
+            quantity=quantity, node=node, support=support, drift=drift, axis=axis, all_records=all_records, time=time,
             times=parse_times(times), frames=frames, trace=trace, every=every, fps=fps,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
             count=count, size=parse_size(size), measure=measure, limit=limit, method=method)

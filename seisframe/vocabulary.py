@@ -78,7 +78,8 @@ OUTPUTS = {q.name: q for q in (
 HISTORIES = {**QUANTITIES, **OUTPUTS}
 """Every history a result may hold."""
 
-HISTORY_QUANTITIES = tuple(QUANTITIES)
+HISTORY_QUANTITIES = (*QUANTITIES, "drift_ratio")
+"""The histories a history plot draws: every quantity and the drift ratio."""
 
 SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
     "factor": ("1", "scale factor"),
@@ -162,10 +163,11 @@ def attributes(name: str) -> dict:
         return {"units": q.units, "long_name": q.long_name}
     if name.startswith("peak_dynamic_") and name[13:] in HISTORIES:
         q = HISTORIES[name[13:]]
-        return {"units": q.units, "long_name": f"peak absolute change from the initial state of the {q.long_name}"}
+        return {"units": q.units, "long_name": f"peak change from the initial state (largest absolute value over "
+                f"time) of the {q.long_name}"}
     if name.startswith("peak_") and name[5:] in HISTORIES:
         q = HISTORIES[name[5:]]
-        return {"units": q.units, "long_name": f"peak absolute {q.long_name}"}
+        return {"units": q.units, "long_name": f"peak (largest absolute value over time) of the {q.long_name}"}
     if name in MEASURES:
         m = MEASURES[name]
         return {"units": m.units, "long_name": m.long_name}
