@@ -286,17 +286,17 @@ def pendulum_shapes(out, work, quick):
 
 def pendulum_errors(out, quick):
     """Tip against Exudyn (paper and soft sections) and the stiff L against the rigid compound pendulum."""
-    exu_tests.DURATION = 0.3 if quick else 1.0
     fig, (a, b) = figure((960, 400))
     numbers = {}
     dt = 5e-4
-    t = dt * np.arange(int(round(exu_tests.DURATION / dt)) + 1)
-    cases = [("straight", "paper", 6), ("L", "paper", 3), ("straight", "soft", 6), ("straight", "soft", 24),
-             ("L", "soft", 3), ("L", "soft", 12)]
-    for frame, section, elements in cases:
+    t = dt * np.arange(int(round(exu_tests.DURATION / dt)) + 1)   # the tests' 1 s, in --quick too (their cache)
+    fine = 2 if quick else 4   # mesh refinement of the soft pendulums
+    cases = [("straight", "paper", 6, ""), ("L", "paper", 3, ""), ("straight", "soft", 6, ""),
+             ("straight", "soft", 6 * fine, "-fine"), ("L", "soft", 3, ""), ("L", "soft", 3 * fine, "-fine")]
+    for frame, section, elements, key in cases:
         d = np.linalg.norm(exu_tests.ours(frame, section, elements, dt) - exu_tests.theirs(frame, section, elements, dt),
                            axis=1) / exu_tests.ARM
-        numbers[f"{frame}-{section}-{elements}"] = float(d.max())
+        numbers[f"{frame}-{section}{key}"] = float(d.max())
         a.plot(t, np.maximum(d, 1e-12), lw=0.8, label=f"{frame}, E = {'5e8' if section == 'paper' else '1e6'} Pa, {elements} el./arm")
     style(a, "time (s)", "|tip − tip_Exudyn| / L", "against Exudyn, both trapezoidal at dt = 5e-4 s", log="y")
     a.legend(fontsize=6)
@@ -582,7 +582,6 @@ def extremes(out, quick):
     style(a, "ω₁Δt", "period elongation T̄/T − 1", "free vibration measured (o) vs the amplification matrix (lines)",
           log="y")
     a.legend(fontsize=6)
-    ext_tests.STEPS = 10_000 if quick else 100_000
     cases = [("linear", -1e5, "newmark", "linear, Newmark"), ("linear", -1e5, "central-difference", "linear, central difference"),
              ("ancf", -1e6, "newmark", "ancf (tip at 19 % L), Newmark")]
     energies = {}
@@ -663,9 +662,9 @@ def fields(n):
         fig_crane_histories=c["figure_histories"], fig_crane_scales=c["figure_scales"],
         shape_straight=sci(ps["straight"]["shape_vs_exudyn"]), shape_L=sci(ps["L"]["shape_vs_exudyn"]),
         fig_shapes=ps["figure"], shape_times=", ".join(f"{t:g}" for t in ps["times"]),
-        pe_straight_paper=sci(pe["straight-paper-6"]), pe_L_paper=sci(pe["L-paper-3"]),
-        pe_straight_soft=sci(pe["straight-soft-6"]), pe_straight_soft_fine=sci(pe["straight-soft-24"]),
-        pe_L_soft=sci(pe["L-soft-3"]), pe_L_soft_fine=sci(pe["L-soft-12"]), pe_L_hht=sci(pe["L-shipped-hht"]),
+        pe_straight_paper=sci(pe["straight-paper"]), pe_L_paper=sci(pe["L-paper"]),
+        pe_straight_soft=sci(pe["straight-soft"]), pe_straight_soft_fine=sci(pe["straight-soft-fine"]),
+        pe_L_soft=sci(pe["L-soft"]), pe_L_soft_fine=sci(pe["L-soft-fine"]), pe_L_hht=sci(pe["L-shipped-hht"]),
         rigid_errors=", ".join(sci(e) for e in pe["rigid_errors"]), rigid_order=f"{pe['rigid_order']:.2f}",
         rigid_swing=f"{pe['rigid_swing']:.0f}", fig_pendulum_errors=pe["figure"],
         freq_meshes=", ".join(map(str, ce["meshes"])),
