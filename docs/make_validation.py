@@ -681,7 +681,12 @@ def fields(n):
         portal_diff_linear=sci(p["diff"]["linear"]), portal_diff_ancf=sci(p["diff"]["ancf"]),
         portal_peak_linear=sci(abs(p["peak_ratio"]["linear"])), portal_peak_ancf=sci(abs(p["peak_ratio"]["ancf"])),
         fig_portal=p["figure"],
-        strain_table=strain_table(s), strain_ratio=f"{s['ratio']:.2f}", strain_meshes=f"{s['meshes'][0]} and {s['meshes'][1]}",
+        strain_table=strain_table(s),
+        strain_mesh=sci(float(np.median([r["mesh"] for r in s["rows"]]))),
+        strain_ratio_min=f"{min(r['error'] / r['axial'] for r in s['rows']):.2f}",
+        strain_ratio_max=f"{max(r['error'] / r['axial'] for r in s['rows']):.2f}",
+        strain_bending_min=pct(min(r["bending"] for r in s["rows"]), 2),
+        strain_bending_max=pct(max(r["bending"] for r in s["rows"]), 0), strain_ratio=f"{s['ratio']:.2f}", strain_meshes=f"{s['meshes'][0]} and {s['meshes'][1]}",
         strain_half_lr=str(at_half["slenderness"]), strain_half_axial=sci(at_half["axial"]),
         strain_half_error=pct(at_half["error"], 2), strain_half_bending=pct(at_half["bending"], 0),
         strain_half_relative=pct(at_half["relative"], 2),
@@ -804,8 +809,8 @@ u/H (H = 4 m) beside each point.*
 
 {crane_table}
 
-The difference from linear OpenSees is the P-Delta part at every scale (the peak {crane_peak_vs_os}
-low) plus a large-displacement part that grows with the amplitude: {crane_small_large} of the peak at
+The difference from linear OpenSees is the P-Delta part at every scale (peak {crane_peak_vs_os})
+plus a large-displacement part that grows with the amplitude: {crane_small_large} of the peak at
 {crane_small_factor}× the shipped PGA, 1 % first at {crane_onset_1}, 5 % first at {crane_onset_5};
 at {crane_top_factor}× (drift {crane_top_drift}) it is {crane_top_large} and the peak is
 {crane_top_peak_vs_os} off the linear model's. These scales are far beyond any real table test (the
@@ -895,12 +900,12 @@ parameter, growing strains. seisframe's tip is mesh-converged by Richardson extr
 {strain_table}
 
 The error grows linearly with the axial strain, {strain_ratio} ε L at the tip (mostly along the
-member: the paper's element comes out shorter), and is the mesh error's size (~1e-4 L at these
-meshes) only below ε ≈ 1e-4. Near 0.5 % axial strain (L/r = {strain_half_lr}, ε = {strain_half_axial},
+member: the paper's element comes out shorter); below ε ≈ 3e-5 it is smaller than the mesh error
+of {strain_meshes} elements ({strain_mesh} L), which the extrapolation removes. Near 0.5 % axial strain (L/r = {strain_half_lr}, ε = {strain_half_axial},
 bending strain {strain_half_bending}) the tip is {strain_half_error} of L off ({strain_half_relative} of
 its displacement); at L/r = {strain_stocky} (ε = {strain_stocky_axial}) {strain_stocky_error} of L.
-Bending strain alone does not matter: under a pure bending load the axial force vanishes and the
-elastica of §3 converges to the exact answer. So the paper's element is exact for large rotation at
+The error follows the axial strain, not the bending strain: error / ε stays between {strain_ratio_min}
+and {strain_ratio_max} while the bending strain goes from {strain_bending_min} to {strain_bending_max}. So the paper's element is exact for large rotation at
 small axial strain, as the paper states, and its error is about {strain_ratio} ε of the length.
 
 What the tool says about it: run as a user would (a static campaign of the L/r = {strain_stocky} bar,
