@@ -770,7 +770,7 @@ imported by the script, so the page and the tests measure the same things.
 | elastica PL²/EI = 3, 32 elements | elastica (shooting, Mattiasson's table) | u_x, u_y: {elastica_32}; rate {elastica_rates} |
 | integrators | closed-form modal response | orders: Newmark {order_newmark}, HHT {order_hht}, central difference {order_cd} |
 | portal under El Centro | OpenSeesPy elasticBeamColumn | {portal_diff_linear} of the peak |
-| the paper's strain measure at 0.5 % axial strain | extensible elastica (exact strain) | tip {strain_half_error} of L; no warning |
+| the paper's strain measure at 0.5 % axial strain | extensible elastica (exact strain) | tip {strain_half_error} of L; said above 0.5 % |
 | central-difference critical step | 2/√λ_max(M⁻¹K) (SciPy) | {critical} |
 
 ## 1. The crane on the shaking table (paper §4.1, Fig. 6)
@@ -909,10 +909,12 @@ and {strain_ratio_max} while the bending strain goes from {strain_bending_min} t
 small axial strain, as the paper states, and its error is about {strain_ratio} ε of the length.
 
 What the tool says about it: run as a user would (a static campaign of the L/r = {strain_stocky} bar,
-{strain_stocky_axial} axial strain), seisframe gives these warnings: {strain_warnings}. It neither
-computes nor reports the strain; `ImplausibleValueWarning` only flags a slenderness above 2000 or a
-radius of gyration above the member length. A warning when a run's largest chord strain passes, say,
-0.5 % (where the tip error reaches ~{strain_half_error} of L) is for the lead to consider.
+{strain_stocky_axial} axial strain), seisframe gives these warnings: {strain_warnings}. `check` and
+`run` compute the largest chord strain of every variant's initial (static) state and say, in one
+`StrainWarning` line naming the member, when it passes 0.5 % (where the tip error reaches
+~{strain_half_error} of L); `summary` gives the largest chord strain over a dynamic result's stored
+shapes (`[output] shapes = true`) and says the same above 0.5 %. A dynamic run without stored shapes
+is not checked during the run.
 
 ## 7. Stability at the extremes
 
@@ -945,7 +947,7 @@ the textbook equations (lines). Right: the energy ½vᵀMv + ½uᵀKu (and the a
 - Large displacement matters for the crane only beyond drifts of a few percent (1 % of the response at
   {crane_onset_1}).
 - The element's strain is infinitesimal: its error is about {strain_ratio} × the axial strain of the
-  length, {strain_half_error} of L at 0.5 %; the tool does not warn.
+  length, {strain_half_error} of L at 0.5 %; the tool says so above 0.5 % (initial states; stored shapes in `summary`).
 - The paper's RecurDyn comparison and the shaking-table record (Hachinohe 1968) are not reproduced: we
   have neither; Exudyn and El Centro take their places.
 """

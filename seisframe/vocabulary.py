@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "OUTPUTS", "HISTORIES",
-    "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS", "peak_name", "peak_names", "history_dims", "Measure", "MEASURES", "VARIABLES", "attributes",
+    "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS", "STRAIN_LIMIT", "peak_name", "peak_names", "history_dims", "Measure", "MEASURES", "VARIABLES", "attributes",
 ]
 
 RUN_DIMS = ("variant", "damping", "scale", "record")
@@ -88,6 +88,11 @@ SCALE_KINDS = {  # kind of the scale axis: (units of its values, in words)
 }
 """What the ``scale`` coordinate holds, by its attribute ``kind``."""
 
+
+STRAIN_LIMIT = 0.005
+"""Chord strain above which the paper's element (constant bending stiffness, curvature |r''|²) departs
+from an exact-strain beam: an elastica's tip off by about 0.7 x the strain x the length
+(docs/validation.md); `check`, `run` and `summary` say so."""
 
 DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reason")
 """What each run says of how it went, beside its status (`stop_reason` is text, the others numbers)."""

@@ -266,3 +266,33 @@ def test_the_history_legend_sits_across_from_the_peak(shaken):
         x, y = ax.transData.transform(np.asarray(marker.get_xydata(), dtype=float))[0]
         box = ax.get_legend().get_window_extent()
         assert not (box.x0 <= x <= box.x1 and box.y0 <= y <= box.y1), quantity
+
+
+def _pulled_column(tmp_path, strain, name):
+    """The clamped column of CANTILEVER pulled up at its tip by EA × strain (a closed-form chord strain)."""
+    text = (CANTILEVER.replace(f"loads = {{ B = [{P}, 0.0] }}", f"loads = {{ B = [0.0, {E * A * strain}] }}")
+            .replace('formulation = "linear"', 'formulation = "ancf"'))
+    return campaign(tmp_path, text, name)
+
+
+def test_a_state_beyond_the_element_s_small_strain_says_so(tmp_path):
+    """Pulled to 1 % axial strain (EA ε at the tip), the static state warns in one line naming the
+    member and the strain, `summary` of the stored shapes gives it (1.00 %, the closed form P/EA to the
+    Newton tolerance); at 0.4 % neither says anything."""
+    import warnings as w
+
+    from seisframe.campaign import StrainWarning
+    from seisframe.store import summarize
+
+    with pytest.warns(StrainWarning) as caught:
+        ds = run_dataset(_pulled_column(tmp_path, 0.01, "far.toml"))
+    assert len(caught) == 1 and "stretches member A-B by 1.00% (chord strain)" in str(caught[0].message)
+    value, member = summarize(ds).strain
+    np.testing.assert_allclose(value, 0.01, rtol=1e-6)
+    assert member == "A-B" and any("largest chord strain over the stored shapes: 1.000% (member A-B): above 0.5%"
+                                   in line for line in summarize(ds).lines())
+    with w.catch_warnings():
+        w.simplefilter("error", StrainWarning)
+        near = run_dataset(_pulled_column(tmp_path, 0.004, "near.toml"))
+    np.testing.assert_allclose(summarize(near).strain[0], 0.004, rtol=1e-6)
+    assert not any("above 0.5%" in line for line in summarize(near).lines())

@@ -1,18 +1,20 @@
 """One frame variant ready to run: its model, initial state, modes, damping and kept nodes."""
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._errors import SeisframeError
-from ..model import build_model
+from .._errors import SeisframeError, SeisframeWarning
+from ..model import build_model, chord_strain
 from ..solvers import (critical_step, equilibrium, modal_damping_ratios, natural_modes, rayleigh_coefficients,
                        static_support_forces, tangent_stiffness)
 from ..store import MeshLayout
+from ..vocabulary import STRAIN_LIMIT
 
 __all__ = ["Variant", "prepare_variant", "output_nodes", "damping_table", "damping_ratios", "mode_shapes", "frequencies",
-           "check_explicit", "at_nodes", "static_reaction", "mesh_layout"]
+           "check_explicit", "at_nodes", "static_reaction", "mesh_layout", "StrainWarning", "warn_strain"]
 
 
 @dataclass
@@ -54,6 +56,26 @@ class Variant:
         return 2 * np.pi / w[0] if len(w) else np.inf
 
 
+class StrainWarning(SeisframeWarning):
+    """A state stretches or shortens an element beyond `STRAIN_LIMIT`: the element's small-strain
+    simplification shows."""
+
+
+def warn_strain(campaign, model, u, when="the initial (static) state"):
+    """One line when a state's largest chord strain exceeds `STRAIN_LIMIT`, naming the member."""
+    strain = chord_strain(model, u)
+    worst = int(np.argmax(np.abs(strain))) if strain.size else 0
+    if not strain.size or abs(strain[worst]) <= STRAIN_LIMIT:
+        return
+    counts = [m.elements for m in campaign.frame.members]
+    member = campaign.frame.members[int(np.searchsorted(np.cumsum(counts), worst, side="right"))]
+    warnings.warn(
+        f"{when} {'stretches' if strain[worst] > 0 else 'shortens'} member {member.start}-{member.end} by "
+        f"{abs(strain[worst]):.2%} (chord strain): above {STRAIN_LIMIT:.1%} the paper's element, with its "
+        "constant bending stiffness, departs from an exact-strain beam (the tip of an elastica off by about "
+        "0.7 x the strain x the length: docs/validation.md)", StrainWarning, stacklevel=2)
+
+
 def prepare_variant(campaign, initial=None) -> Variant:
     """Build the model of one variant, its initial state and its modes.
 
@@ -71,6 +93,7 @@ def prepare_variant(campaign, initial=None) -> Variant:
         u0 = equilibrium(model, a.formulation, a.load_steps, min(a.tolerance, 1e-10), a.max_iterations)
     else:
         u0 = np.zeros(model.n_coordinates)
+    warn_strain(campaign, model, u0)
     omega, shapes, rigid = natural_modes(model.mass_matrix, tangent_stiffness(model, a.formulation, u0))
     d = campaign.damping
     kept = min(len(omega), rigid + max(2 * a.modes, max(d.modes) if d is not None else 0))

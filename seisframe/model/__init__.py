@@ -1,8 +1,8 @@
 """The frame model: the paper's element and its assembly into constant arrays."""
 from ._element import element_bending_stiffness, element_gravity_load, element_mass_matrix, shape_functions
-from ._frame import MAX_COORDINATES, Model, axial_tangent, build_model, coordinate_count
+from ._frame import MAX_COORDINATES, Model, axial_tangent, build_model, chord_strain, coordinate_count
 
 __all__ = [
-    "Model", "build_model", "coordinate_count", "MAX_COORDINATES", "axial_tangent", "element_mass_matrix",
+    "Model", "build_model", "chord_strain", "coordinate_count", "MAX_COORDINATES", "axial_tangent", "element_mass_matrix",
     "element_bending_stiffness", "element_gravity_load", "shape_functions",
 ]

@@ -26,7 +26,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from .._errors import SeisframeError
 from ._element import element_bending_stiffness, element_gravity_load, element_mass_matrix
 
-__all__ = ["Model", "build_model", "coordinate_count", "MAX_COORDINATES"]
+__all__ = ["Model", "build_model", "coordinate_count", "chord_strain", "MAX_COORDINATES"]
 
 MAX_COORDINATES = 4000
 """Most free coordinates a frame may have, n. Every variant is assembled into dense n x n matrices and
@@ -408,3 +408,11 @@ def build_model(frame, sections) -> Model:
         half_bandwidth=bandwidth,
         total_mass=float(influence_full @ mass @ influence_full),
     )
+
+
+def chord_strain(model: Model, u) -> np.ndarray:
+    """The chord strain ``|r_B − r_A| / l − 1`` of every element at the displacement u (n,), 1."""
+    index = model.element_position_index
+    moved = np.where(index >= 0, np.asarray(u)[np.maximum(index, 0)], 0.0)  # (element, 4): x_A y_A x_B y_B
+    chord = model.element_chord + moved[:, 2:] - moved[:, :2]
+    return np.hypot(chord[:, 0], chord[:, 1]) / model.element_length - 1.0

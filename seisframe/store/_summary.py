@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from ..vocabulary import HISTORIES, LAYOUT_DIMS, OK, RUN_DIMS, STATUSES, attributes, peak_names
+from ..vocabulary import HISTORIES, LAYOUT_DIMS, OK, RUN_DIMS, STATUSES, STRAIN_LIMIT, attributes, peak_names
 
 __all__ = ["Summary", "summarize"]
 
@@ -35,6 +35,9 @@ class Summary:
         floor): their ``newton_residual`` says how far.
     tolerance : float
         The Newton tolerance of the campaign (relative to the force level).
+    strain : tuple of (float, str) or None
+        The largest absolute chord strain over the stored shapes of the ok runs (``[output] shapes``)
+        and the element's member; None without shapes.
     """
 
     header: str
@@ -45,6 +48,7 @@ class Summary:
     left_out: int = 0
     marginal: int = 0
     tolerance: float = float("nan")
+    strain: tuple | None = None
 
     def lines(self):
         """The summary as text lines (what ``seisframe summary`` prints)."""
@@ -54,6 +58,11 @@ class Summary:
         if self.marginal:
             out.append(f"marginal: {self.marginal} ok runs accepted a Newton residual above the tolerance "
                        f"{self.tolerance:g} of the force level, where Newton stalled (newton_residual says how far)")
+        if self.strain is not None:
+            value, member = self.strain
+            note = (f": above {STRAIN_LIMIT:.1%} the paper's element departs from an exact-strain beam "
+                    "(docs/validation.md)") if value > STRAIN_LIMIT else ""
+            out.append(f"largest chord strain over the stored shapes: {value:.3%} (member {member}){note}")
         if self.frequencies.size:
             out.append("first frequencies (Hz), variant 0: " + " ".join(f"{f:.4g}" for f in self.frequencies))
         for name, table in self.peaks.items():
@@ -84,6 +93,28 @@ def _peak_table(peak: xr.DataArray):
     return table.transpose("run", "at").to_pandas()
 
 
+def largest_chord_strain(ds: xr.Dataset):
+    """The largest absolute chord strain of an element over the stored shapes of the ok runs, and its
+    member (``from-to``); None when the result keeps no shapes."""
+    if "mesh_displacement" not in ds:
+        return None
+    u = ds["mesh_displacement"]
+    if "status" in ds:
+        u = u.where(ds["status"].astype(str) == OK)
+    ends = ds["element_node"].values  # (element, 2) into mesh_node
+    position = ds["mesh_node_position"].values
+    reference = position[ends[:, 1]] - position[ends[:, 0]]
+    length = np.hypot(reference[:, 0], reference[:, 1])
+    values = u.transpose(..., "mesh_node", "axis").values
+    chord = reference + values[..., ends[:, 1], :] - values[..., ends[:, 0], :]
+    strain = np.abs(np.hypot(chord[..., 0], chord[..., 1]) / length - 1.0)
+    worst = np.nanmax(strain.reshape(-1, len(length)), axis=0) if strain.size else np.zeros(len(length))
+    if not np.isfinite(worst).any():
+        return None
+    element = int(np.nanargmax(worst))
+    return float(worst[element]), str(ds["member"].values[int(ds["element_member"].values[element])])
+
+
 def summarize(ds: xr.Dataset) -> Summary:
     """Summarise a result dataset (see `Summary`)."""
     header = (f"seisframe {ds.attrs.get('seisframe_version', '?')}, {ds.attrs.get('analysis_type', '?')}, "
@@ -105,4 +136,5 @@ def summarize(ds: xr.Dataset) -> Summary:
                    key=lambda d: first.index(d) if d in first else len(first))
     sizes = {d: ds.sizes[d] for d in names}
     return Summary(header=header, sizes=sizes, statuses=statuses, frequencies=frequencies, peaks=peaks,
-                   left_out=sum(n for s, n in statuses.items() if s != OK), marginal=marginal, tolerance=tolerance)
+                   left_out=sum(n for s, n in statuses.items() if s != OK), marginal=marginal, tolerance=tolerance,
+                   strain=largest_chord_strain(ds))
