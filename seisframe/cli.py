@@ -392,7 +392,8 @@ def _one_line_warnings(show):
         from ._errors import SeisframeWarning
 
         if issubclass(category, SeisframeWarning):
-            print(f"seisframe: warning: {filename}: {message}", file=file or sys.stderr)
+            where = f"{filename}: " if filename else ""  # a warning of the model, not of a file: no file
+            print(f"seisframe: warning: {where}{message}", file=file or sys.stderr)
         else:
             show(message, category, filename, lineno, file, line)
     return shown

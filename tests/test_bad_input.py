@@ -302,7 +302,8 @@ def test_the_user_sees_one_warning_line_and_the_run_goes_on(tmp_path):
     done = _cli("check", write(tmp_path, text), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     lines = stderr_lines(done.stderr)
-    assert len(lines) == 1, done.stderr
+    # the cause, then its consequence: a frame of E in MPa sags beyond the element's small strain
+    assert len(lines) == 2 and "(chord strain)" in lines[1], done.stderr
     assert lines[0].startswith("seisframe: warning: ") and "MPa" in lines[0]
     assert ": sections.steel.E = 2.05e+05 Pa" in lines[0]
     first = float(done.stdout.split("frequencies (Hz): ")[1].split()[0])

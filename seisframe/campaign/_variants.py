@@ -69,11 +69,11 @@ def warn_strain(campaign, model, u, when="the initial (static) state"):
         return
     counts = [m.elements for m in campaign.frame.members]
     member = campaign.frame.members[int(np.searchsorted(np.cumsum(counts), worst, side="right"))]
-    warnings.warn(
+    warnings.warn_explicit(
         f"{when} {'stretches' if strain[worst] > 0 else 'shortens'} member {member.start}-{member.end} by "
         f"{abs(strain[worst]):.2%} (chord strain): above {STRAIN_LIMIT:.1%} the paper's element, with its "
         "constant bending stiffness, departs from an exact-strain beam (the tip of an elastica off by about "
-        "0.7 x the strain x the length: docs/validation.md)", StrainWarning, stacklevel=2)
+        "0.7 x the strain x the length: docs/validation.md)", StrainWarning, filename="", lineno=0, module="seisframe")
 
 
 def prepare_variant(campaign, initial=None) -> Variant:
