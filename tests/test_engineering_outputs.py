@@ -296,3 +296,11 @@ def test_a_state_beyond_the_element_s_small_strain_says_so(tmp_path):
         near = run_dataset(_pulled_column(tmp_path, 0.004, "near.toml"))
     np.testing.assert_allclose(summarize(near).strain[0], 0.004, rtol=1e-6)
     assert not any("above 0.5%" in line for line in summarize(near).lines())
+
+
+@pytest.mark.parametrize("kind", ["history", "shape", "animate"])
+def test_a_peaks_only_result_says_it_keeps_no_histories(shaken, tmp_path, kind):
+    path = tmp_path / "peaks.nc"
+    shaken.drop_dims("time").assign_attrs(histories=0).to_netcdf(path)
+    done = run_cli("plot", path, kind, "-o", tmp_path / "out.gif")
+    assert done.exit_code == 1 and "keeps no histories ([output] histories = false" in done.stderr, done.output

@@ -18,6 +18,7 @@ from .._atomic import write_atomically
 from .._errors import SeisframeError
 from ._figure import DPI, new_figure, tidy
 from ._frame import draw_curves, draw_layout, name_nodes
+from ._result import NO_HISTORIES
 from ._history import _ground
 from ._shape import Shape, frame_axes, note_words, scale_words, shape_data
 
@@ -101,6 +102,8 @@ def animation_data(ds, options, every=1):
     -------
     Animation
     """
+    if "time" not in ds.dims and ds.attrs.get("analysis_type") == "dynamic":
+        raise SeisframeError(NO_HISTORIES)
     if "time" not in ds.dims:
         raise SeisframeError(f"needs a dynamic result with histories (this is a "
                              f"{ds.attrs.get('analysis_type', 'static')} result)")

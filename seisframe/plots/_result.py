@@ -12,7 +12,7 @@ from ..vocabulary import OK, RUN_DIMS as RUN_AXES
 from ..vocabulary import SCALE_KINDS
 
 __all__ = ["RUN_AXES", "SCALE_UNITS", "QUANTITIES", "Choice", "Run", "open_result", "choose_run", "run_label",
-           "scale_label", "choose_axis", "choose_location", "history_variable", "names_list"]
+           "scale_label", "choose_axis", "choose_location", "history_variable", "names_list", "NO_HISTORIES"]
 
 SCALE_UNITS = {kind: units for kind, (units, _) in SCALE_KINDS.items()}
 SCALE_NAMES = {kind: name for kind, (_, name) in SCALE_KINDS.items()}
@@ -202,6 +202,10 @@ def choose_axis(ds, axis):
     return axis
 
 
+NO_HISTORIES = ("the result keeps no histories ([output] histories = false: peaks only); run the runs to "
+                "look at again with histories = true")
+
+
 def history_variable(ds, quantity):
     """The response history `quantity` of a dynamic result.
 
@@ -224,6 +228,8 @@ def history_variable(ds, quantity):
     if quantity not in QUANTITIES:
         raise SeisframeError(f"unknown quantity '{quantity}' (one of {', '.join(QUANTITIES)})")
     if "time" not in ds.dims:
+        if ds.attrs.get("analysis_type") == "dynamic":
+            raise SeisframeError(NO_HISTORIES)
         raise SeisframeError(f"a {ds.attrs.get('analysis_type', 'non-dynamic')} result has no response histories")
     if quantity not in ds:
         kept = [q for q in QUANTITIES if q in ds]

@@ -15,7 +15,7 @@ from ._figure import new_figure
 from ._frame import (Geometry, draw_chains, draw_curves, draw_layout, frame_geometry, frame_limits, name_nodes,
                      shape_magnification)
 from ._geometry import element_curves, has_shapes, time_index
-from ._result import RUN_AXES, choose_run
+from ._result import NO_HISTORIES, RUN_AXES, choose_run
 
 __all__ = ["SHAPE_FRACTION", "PARTIAL", "STRAIGHT", "Shape", "shape_data", "check_magnify", "parse_times",
            "shape_times", "plot_shape"]
@@ -182,6 +182,8 @@ def _source(ds):
     if has_shapes(ds):
         return (ds["mesh_displacement"], "mesh_node", [str(n) for n in ds["mesh_node"].values],
                 ds["mesh_node_position"].transpose("mesh_node", "axis").values)
+    if ds.attrs.get("analysis_type") == "dynamic" and "time" not in ds.dims:
+        raise SeisframeError(NO_HISTORIES)
     if "displacement" not in ds or "node_position" not in ds.coords:
         raise SeisframeError("needs displacements and node positions (a dynamic result keeping "
                              "displacement, or a static result)")
