@@ -912,9 +912,9 @@ What the tool says about it: run as a user would (a static campaign of the L/r =
 {strain_stocky_axial} axial strain), seisframe gives these warnings: {strain_warnings}. `check` and
 `run` compute the largest chord strain of every variant's initial (static) state and say, in one
 `StrainWarning` line naming the member, when it passes 0.5 % (where the tip error reaches
-~{strain_half_error} of L); `summary` gives the largest chord strain over a dynamic result's stored
-shapes (`[output] shapes = true`) and says the same above 0.5 %. A dynamic run without stored shapes
-is not checked during the run.
+~{strain_half_error} of L); every `ancf` Newmark or HHT run records its largest chord strain over
+every step (`peak_chord_strain`), `run` says in one line how many runs passed 0.5 % and `summary` gives
+the largest (for the other integrators, from the stored shapes of `[output] shapes = true`).
 
 ## 7. Stability at the extremes
 
@@ -947,7 +947,7 @@ the textbook equations (lines). Right: the energy ½vᵀMv + ½uᵀKu (and the a
 - Large displacement matters for the crane only beyond drifts of a few percent (1 % of the response at
   {crane_onset_1}).
 - The element's strain is infinitesimal: its error is about {strain_ratio} × the axial strain of the
-  length, {strain_half_error} of L at 0.5 %; the tool says so above 0.5 % (initial states; stored shapes in `summary`).
+  length, {strain_half_error} of L at 0.5 %; the tool says so above 0.5 % (initial states, `ancf` runs, stored shapes).
 - The paper's RecurDyn comparison and the shaking-table record (Hachinohe 1968) are not reproduced: we
   have neither; Exudyn and El Centro take their places.
 """

@@ -94,7 +94,7 @@ STRAIN_LIMIT = 0.005
 from an exact-strain beam: an elastica's tip off by about 0.7 x the strain x the length
 (docs/validation.md); `check`, `run` and `summary` say so."""
 
-DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reason")
+DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reason", "peak_chord_strain")
 """What each run says of how it went, beside its status (`stop_reason` is text, the others numbers)."""
 
 
@@ -157,6 +157,8 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "newton_iterations": ("1", "most Newton updates a step of the run took (ancf newmark and hht; 0 elsewhere)"),
     "newton_residual": ("1", "worst Newton residual the run accepted, relative to the force level (NaN: no Newton)"),
     "stopped_at": ("s", "time of the first sample a run that is not ok did not reach (NaN: ok)"),
+    "peak_chord_strain": ("1", "largest chord strain of an element over the run (ancf newmark and hht; NaN elsewhere "
+                          "and where the run is not ok): above STRAIN_LIMIT the element's small strain shows"),
     "stop_reason": ("1", "why a run that is not ok stopped: runaway displacement, non-finite state, Newton"),
 }
 

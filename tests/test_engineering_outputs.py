@@ -286,11 +286,18 @@ def test_a_state_beyond_the_element_s_small_strain_says_so(tmp_path):
 
     with pytest.warns(StrainWarning) as caught:
         ds = run_dataset(_pulled_column(tmp_path, 0.01, "far.toml"))
-    assert len(caught) == 1 and "stretches member A-B by 1.00% (chord strain)" in str(caught[0].message)
-    value, member = summarize(ds).strain
+    assert len(caught) == 2 and "stretches member A-B by 1.00% (chord strain)" in str(caught[0].message)
+    assert "1 of 1 runs stretch an element beyond 0.5% chord strain (the largest 1.00%, variant 0, damping 0" in str(
+        caught[1].message)
+    value, where, source = summarize(ds).strain
     np.testing.assert_allclose(value, 0.01, rtol=1e-6)
-    assert member == "A-B" and any("largest chord strain over the stored shapes: 1.000% (member A-B): above 0.5%"
-                                   in line for line in summarize(ds).lines())
+    assert (where, source) == ("variant 0, damping 0.0", "runs")  # every step of the ancf run
+    np.testing.assert_allclose(ds.peak_chord_strain.values, 0.01, rtol=1e-6)
+    assert any("largest chord strain over the runs: 1.000% (variant 0, damping 0.0): above 0.5%" in line
+               for line in summarize(ds).lines())
+    shapes_only = summarize(ds.drop_vars("peak_chord_strain")).strain  # a result of the linear kernels
+    np.testing.assert_allclose(shapes_only[0], 0.01, rtol=1e-6)
+    assert shapes_only[1:] == ("member A-B", "stored shapes")
     with w.catch_warnings():
         w.simplefilter("error", StrainWarning)
         near = run_dataset(_pulled_column(tmp_path, 0.004, "near.toml"))
@@ -304,3 +311,46 @@ def test_a_peaks_only_result_says_it_keeps_no_histories(shaken, tmp_path, kind):
     shaken.drop_dims("time").assign_attrs(histories=0).to_netcdf(path)
     done = run_cli("plot", path, kind, "-o", tmp_path / "out.gif")
     assert done.exit_code == 1 and "keeps no histories ([output] histories = false" in done.stderr, done.output
+
+
+def test_a_run_that_stretches_an_element_says_so(tmp_path):
+    """A pendulum released from the horizontal, a 1 kg tip mass on a light rod: at the bottom of its
+    swing the rod carries 3 m g (the rigid pendulum's closed form), so its chord strain peaks at
+    3 m g / EA = 1 %, from 0 at the start; the run records it (every step) and the campaign says so in
+    one line; with EA ten times stiffer (0.1 %) it says nothing."""
+    import warnings as w
+
+    from seisframe.campaign import StrainWarning
+
+    def pendulum(ea, name):
+        return campaign(tmp_path, f"""
+[sections.s]
+E = {ea / 1e-4}
+A = 1.0e-4
+I = 1.0e-6
+rho = 1.0
+[frame]
+nodes = {{ O = [0.0, 0.0], T = [1.0, 0.0] }}
+members = [{{ from = "O", to = "T", section = "s", elements = 4 }}]
+supports = {{ O = "pinned" }}
+masses = {{ T = 1.0 }}
+gravity = 9.81
+[analysis]
+formulation = "ancf"
+dt = 0.0005
+duration = 0.8
+initial = "undeformed"
+[output]
+path = "p.nc"
+nodes = ["T"]
+""", name)
+
+    expected = 3 * 1.0 * 9.81 / 2943.0
+    with pytest.warns(StrainWarning) as caught:
+        ds = run_dataset(pendulum(2943.0, "soft.toml"))
+    assert len(caught) == 1 and "1 of 1 runs stretch an element beyond 0.5% chord strain" in str(caught[0].message)
+    np.testing.assert_allclose(ds.peak_chord_strain.values, expected, rtol=0.03)  # the rod's mass and sway
+    with w.catch_warnings():
+        w.simplefilter("error", StrainWarning)
+        stiff = run_dataset(pendulum(29430.0, "stiff.toml"))
+    np.testing.assert_allclose(stiff.peak_chord_strain.values, expected / 10, rtol=0.03)

@@ -115,6 +115,7 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
     lost = first.reshape(n_runs, first.shape[1], -1).any(axis=2)
     stopped = np.where(bad & lost.any(axis=1), lost.argmax(axis=1) * task.dt * every, np.nan)
     diagnostics = {"newton_iterations": result["newton_iterations"], "newton_residual": result["newton_residual"],
-                   "stopped_at": stopped, "stop_reason": np.asarray(result["stop_reason"]).astype(str)}
+                   "stopped_at": stopped, "stop_reason": np.asarray(result["stop_reason"]).astype(str),
+                   "peak_chord_strain": np.where(bad, np.nan, result["peak_chord_strain"])}
     return BatchResult(name=task.name, keys=task.keys, status=status, peaks=peaks(task.recording, kept, bad),
                        histories=kept if task.histories else {}, diagnostics=diagnostics)

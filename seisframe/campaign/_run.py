@@ -8,6 +8,7 @@ assembled from there, streamed, and written atomically.
 from __future__ import annotations
 
 import threading
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,11 +17,11 @@ import numpy as np
 from .._errors import CampaignInterrupted
 from .. import store
 from ..store import ModalResult, RunStore, StaticResult, read_finished
-from ..vocabulary import STATUSES
+from ..vocabulary import STATUSES, STRAIN_LIMIT
 from ._batch import run_batch
 from ._plan import DynamicPlan, frame_info, plan_dynamic, same_nodes
 from ._schedule import execute, interrupts_at_safe_points, local_workers
-from ._variants import at_nodes, mode_shapes, prepare_variant, static_reaction
+from ._variants import StrainWarning, at_nodes, mode_shapes, prepare_variant, static_reaction
 
 __all__ = ["run_campaign", "CampaignReport", "Progress", "output_path"]
 
@@ -219,8 +220,25 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
         finally:
             out.close()
         finished_runs.finish()
+    warn_strained_runs(plan, outcome.diagnostics["peak_chord_strain"])
     return CampaignReport(target, "dynamic", runs=int(np.prod(plan.shape)), computed=len(todo), kept=len(found),
                           discarded=discarded, statuses=outcome.counts())
+
+
+def warn_strained_runs(plan: DynamicPlan, strain):
+    """One line when ok runs stretch an element beyond `STRAIN_LIMIT` (`peak_chord_strain`, run grid)."""
+    strain = np.asarray(strain, dtype=float)
+    over = np.isfinite(strain) & (strain > STRAIN_LIMIT)
+    if not over.any():
+        return
+    at = np.unravel_index(int(np.nanargmax(np.where(over, strain, -1.0))), strain.shape)
+    run = f"variant {at[0]}, damping {at[1]}" + (f", scale {at[2]}, record {plan.records[at[3]].name!r}"
+                                                 if plan.records else "")
+    warnings.warn_explicit(
+        f"{int(over.sum())} of {over.size} runs stretch an element beyond {STRAIN_LIMIT:.1%} chord strain (the "
+        f"largest {np.nanmax(strain):.2%}, {run}: peak_chord_strain): there the paper's element departs from an "
+        "exact-strain beam (docs/validation.md)", StrainWarning, filename=str(plan.campaign_file.path), lineno=0,
+        module="seisframe")
 
 
 def _workers(workers, scheduler):

@@ -216,7 +216,8 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         (n_runs, n_records, n_reaction_rows), with zero width for what was not asked, ``status``
         (n_runs,) of str, and for `ancf` Newmark and HHT ``newton_iterations`` (the most Newton updates
         a step took; 0 elsewhere) and ``newton_residual`` (the worst residual accepted, relative to the
-        force level; NaN elsewhere).
+        force level; NaN elsewhere) and ``peak_chord_strain`` (the largest chord strain of an element
+        over the run, 1; the same runs, NaN elsewhere).
     """
     system = make_system(model, formulation, alpha, beta, direction, state=u0)
     ground = np.ascontiguousarray(ground, dtype=float)
@@ -225,7 +226,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     out = _empty_records(n_runs, n_records, outputs, len(system.reaction_load), quantities)
     v0 = np.zeros_like(u0)
     workers = workers or os.cpu_count() or 1
-    newton = np.zeros((n_runs, 2))
+    newton = np.zeros((n_runs, 3))  # most Newton updates, worst residual, largest chord strain
     if (formulation in ("linear", "pdelta") and integrator in ("newmark", "hht", "central-difference")
             and n_runs >= SMALL * workers):
         codes = _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers)
@@ -239,6 +240,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     uses_newton = formulation == "ancf" and integrator in ("newmark", "hht")
     result["newton_iterations"] = newton[:, 0].astype(np.int64)
     result["newton_residual"] = newton[:, 1] if uses_newton else np.full(n_runs, np.nan)
+    result["peak_chord_strain"] = newton[:, 2] if uses_newton else np.full(n_runs, np.nan)
     return result
 
 

@@ -12,7 +12,7 @@ import numpy as np
 from ._linalg import band_matvec
 from .._jit import jit
 
-__all__ = ["add_axial_force", "add_axial_tangent_band", "add_axial_tangent_dense", "internal_force"]
+__all__ = ["add_axial_force", "add_axial_tangent_band", "add_axial_tangent_dense", "internal_force", "largest_chord_strain"]
 
 
 
@@ -31,6 +31,16 @@ def _chord(u, index, chord, e):
     if index[e, 1] >= 0:
         d1 -= u[index[e, 1]]
     return d0, d1
+
+
+@jit
+def largest_chord_strain(u, position_index, chord, length):
+    """The largest |ε| = |l_d / l − 1| of the elements at the displacement u, 1."""
+    worst = 0.0
+    for e in range(length.shape[0]):
+        d0, d1 = _chord(u, position_index, chord, e)
+        worst = max(worst, abs(math.sqrt(d0 * d0 + d1 * d1) / length[e] - 1.0))
+    return worst
 
 
 @jit

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ._forces import add_axial_tangent_band, internal_force
+from ._forces import add_axial_tangent_band, internal_force, largest_chord_strain
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
 from ._record import divergence_code, effective_load, is_diverged, mark_lost, record_state
 from .._jit import jit
@@ -115,9 +115,10 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
         Filled with relative displacement, relative velocity and absolute acceleration.
     reaction : ndarray (n_records, n_reaction_rows)
         Filled with support forces, N.
-    newton : ndarray (2,)
+    newton : ndarray (2,) or (3,)
         Receives, for `ancf`, the most Newton updates a step took and the worst residual accepted,
-        relative to the force level (above `tolerance` where Newton stalled at its rounding floor).
+        relative to the force level (above `tolerance` where Newton stalled at its rounding floor), and
+        (with a third entry) the largest chord strain of an element over the run's steps.
 
     Returns
     -------
@@ -136,6 +137,8 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
         mark_lost(0, displacement, velocity, acceleration, reaction)
         return FAILED
     record_state(system, outputs, 0, u, v, a, ground_acceleration[0], displacement, velocity, acceleration, reaction)
+    if system.nonlinear and newton.shape[0] > 2:
+        newton[2] = max(newton[2], largest_chord_strain(u, system.position_index, system.chord, system.length))
     u1, v1, a1 = np.empty(n), np.empty(n), np.empty(n)
     force, load, old = np.empty(n), np.empty(n), np.empty(n)
     residual, delta, work = np.empty(n), np.empty(n), np.empty(n)
@@ -204,6 +207,8 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
         if not converged:
             mark_lost(step // outputs.every + (step % outputs.every > 0), displacement, velocity, acceleration, reaction)
             return FAILED
+        if system.nonlinear and newton.shape[0] > 2:
+            newton[2] = max(newton[2], largest_chord_strain(u, system.position_index, system.chord, system.length))
         if step % outputs.every == 0:
             record_state(system, outputs, step // outputs.every, u, v, a, ground_acceleration[step], displacement,
                          velocity, acceleration, reaction)

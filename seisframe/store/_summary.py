@@ -35,9 +35,9 @@ class Summary:
         floor): their ``newton_residual`` says how far.
     tolerance : float
         The Newton tolerance of the campaign (relative to the force level).
-    strain : tuple of (float, str) or None
-        The largest absolute chord strain over the stored shapes of the ok runs (``[output] shapes``)
-        and the element's member; None without shapes.
+    strain : tuple of (float, str, str) or None
+        The largest absolute chord strain of the ok runs, where (the run, or the element's member) and
+        from what (``runs``: their ``peak_chord_strain``; ``stored shapes``); None without either.
     """
 
     header: str
@@ -59,10 +59,10 @@ class Summary:
             out.append(f"marginal: {self.marginal} ok runs accepted a Newton residual above the tolerance "
                        f"{self.tolerance:g} of the force level, where Newton stalled (newton_residual says how far)")
         if self.strain is not None:
-            value, member = self.strain
+            value, where, source = self.strain
             note = (f": above {STRAIN_LIMIT:.1%} the paper's element departs from an exact-strain beam "
                     "(docs/validation.md)") if value > STRAIN_LIMIT else ""
-            out.append(f"largest chord strain over the stored shapes: {value:.3%} (member {member}){note}")
+            out.append(f"largest chord strain over the {source}: {value:.3%} ({where}){note}")
         if self.frequencies.size:
             out.append("first frequencies (Hz), variant 0: " + " ".join(f"{f:.4g}" for f in self.frequencies))
         for name, table in self.peaks.items():
@@ -94,8 +94,14 @@ def _peak_table(peak: xr.DataArray):
 
 
 def largest_chord_strain(ds: xr.Dataset):
-    """The largest absolute chord strain of an element over the stored shapes of the ok runs, and its
-    member (``from-to``); None when the result keeps no shapes."""
+    """The largest absolute chord strain of an element over the ok runs, and where: from the runs'
+    ``peak_chord_strain`` (every step of `ancf` Newmark and HHT), else from the stored shapes (and the
+    element's member, ``from-to``); None when the result has neither."""
+    if "peak_chord_strain" in ds and np.isfinite(ds["peak_chord_strain"].values).any():
+        strain = ds["peak_chord_strain"]
+        at = {d: int(i) for d, i in zip(strain.dims, np.unravel_index(int(np.nanargmax(strain.values)), strain.shape))}
+        run = ", ".join(f"{d} {ds[d].values[i]}" for d, i in at.items())
+        return float(np.nanmax(strain.values)), run, "runs"
     if "mesh_displacement" not in ds:
         return None
     u = ds["mesh_displacement"]
@@ -112,7 +118,7 @@ def largest_chord_strain(ds: xr.Dataset):
     if not np.isfinite(worst).any():
         return None
     element = int(np.nanargmax(worst))
-    return float(worst[element]), str(ds["member"].values[int(ds["element_member"].values[element])])
+    return float(worst[element]), f"member {ds['member'].values[int(ds['element_member'].values[element])]}", "stored shapes"
 
 
 def summarize(ds: xr.Dataset) -> Summary:
