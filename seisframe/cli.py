@@ -272,6 +272,7 @@ def plot(
     time: Optional[float] = typer.Option(None, "--time", help="shape: the time, s (the nearest stored; default: of the largest displacement)."),
     times: Optional[str] = typer.Option(None, "--times", help="shape: several times in one figure, s, e.g. 0.1,0.2,0.5 (each the nearest stored)."),
     frames: Optional[int] = typer.Option(None, "--frames", help="shape: N shapes evenly spaced over the run, in one figure."),
+    dynamic: bool = typer.Option(False, "--dynamic", help="shape, animate: the initial state at true scale (dashed) and the change from it magnified: the sway without the static sag."),
     trace: Optional[str] = typer.Option(None, "--trace", help="shape, animate: draw this node's path over the whole run."),
     every: int = typer.Option(1, "--every", min=1, help="animate: one frame every N stored steps."),
     fps: float = typer.Option(20.0, "--fps", min=0.1, help="animate: frames a second."),
@@ -288,7 +289,7 @@ def plot(
     try:
         options = PlotOptions(
             quantity=quantity, node=node, support=support, drift=drift, axis=axis, all_records=all_records, time=time,
-            times=parse_times(times), frames=frames, trace=trace, every=every, fps=fps,
+            times=parse_times(times), frames=frames, dynamic=dynamic, trace=trace, every=every, fps=fps,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
             count=count, size=parse_size(size), measure=measure, limit=limit, method=method)
         written = plot_result(result, kind, output, options)

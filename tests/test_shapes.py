@@ -3,6 +3,7 @@ against a direct solver run and against Euler-Bernoulli's closed form), true sca
 the magnification stated is the one applied, ``--times`` picks the nearest stored times, a result
 without shapes draws straight lines between kept nodes and says so, and an animation has one frame per
 stored step asked. The figures are checked through the data of their artists, not their pixels."""
+from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
@@ -254,3 +255,43 @@ def test_a_mistake_is_one_line(results, tmp_path, monkeypatch, args, expected):
     lines = stderr_lines(done.stderr)
     assert len(lines) == 1 and expected in lines[0], done.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_dynamic_draws_the_initial_state_and_magnifies_the_change(tmp_path):
+    """--dynamic: the drawn reference is the initial (static) state, each node is drawn at
+    u(0) + m (u(t) − u(0)) from its reference position, and the cubics pass through those points; the
+    title says what is magnified; the automatic factor brings the largest change to 10 % of the frame."""
+    from campaigns import PORTAL_FRAME
+
+    elcentro = Path(__file__).resolve().parents[1] / "data" / "records" / "peer-classic" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+    text = PORTAL_FRAME + f"""
+[[records]]
+name = "elcentro"
+file = "{elcentro.as_posix()}"
+[analysis]
+formulation = "linear"
+dt = 0.01
+duration = 3.0
+[output]
+path = "out.nc"
+quantities = ["displacement"]
+shapes = true
+"""
+    (tmp_path / "c.toml").write_text(text)
+    ds = run_dataset(load_campaign(tmp_path / "c.toml"))
+    options = PlotOptions(time=2.5, dynamic=True)
+    s = shape_data(ds, options)
+    u = ds.mesh_displacement.isel(variant=0, damping=0, scale=0, record=0)
+    u0, ut = u.isel(time=0).values, u.sel(time=2.5).values
+    reference = ds.mesh_node_position.values
+    np.testing.assert_allclose(s.position, reference + u0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(s.drawn[-1], reference + u0 + s.magnify * (ut - u0), rtol=0, atol=1e-12)
+    largest = np.hypot(*(ut - u0).T).max()  # the drawn change, at its largest node
+    assert s.auto and s.magnify > 10 and abs(s.magnify * largest / np.ptp(s.position, axis=0).max() - 0.1) < 1e-6
+    ends = ds.element_node.values
+    np.testing.assert_allclose(s.curves[-1][:, 0], s.drawn[-1][ends[:, 0]], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.curves[-1][:, -1], s.drawn[-1][ends[:, 1]], rtol=0, atol=1e-12)
+    fig = draw(ds, "shape", options, "out.nc")
+    assert "change from the initial state (t = 0, drawn dashed) ×" in fig.axes[0].get_title()
+    initial = [line.get_xydata() for line in fig.axes[0].lines if line.get_gid() == "initial"]
+    np.testing.assert_allclose([c[0] for c in initial], (reference + u0)[ends[:, 0]], rtol=0, atol=1e-12)

@@ -17,10 +17,10 @@ import numpy as np
 from .._atomic import write_atomically
 from .._errors import SeisframeError
 from ._figure import DPI, new_figure, tidy
-from ._frame import draw_curves, draw_layout, name_nodes
+from ._frame import draw_curves, name_nodes
 from ._result import NO_HISTORIES
 from ._history import _ground
-from ._shape import Shape, frame_axes, note_words, scale_words, shape_data
+from ._shape import Shape, draw_base, frame_axes, note_words, scale_words, shape_data
 
 __all__ = ["GIF_MEMORY", "Animation", "animation_data", "check_movie", "write_animation"]
 
@@ -135,7 +135,7 @@ class _Frames:
         grid = fig.add_gridspec(2, 1, height_ratios=[4, 1])
         self.ax, self.side = fig.add_subplot(grid[0]), fig.add_subplot(grid[1])
         self.s, self.name = s, name
-        draw_layout(self.ax, ds)
+        draw_base(self.ax, ds, s)
         drawn = s.drawn
         if s.curves is not None:
             self.curves = draw_curves(self.ax, s.curves[:1], ["tab:blue"], "deformed")

@@ -38,9 +38,11 @@ class PlotOptions:
     Attributes
     ----------
     quantity : str
-        ``displacement`` (m), ``velocity`` (m/s), ``acceleration`` (m/s^2) or ``reaction`` (N).
-    node, support : str or None
-        Where (a support for a reaction); None: where the peak is largest.
+        ``displacement`` (m), ``velocity`` (m/s), ``acceleration`` (m/s^2), ``reaction`` (N),
+        ``base_shear`` (N), ``drift_ratio`` (1); ida, fragility: any ``peak_*``.
+    node, support, drift : str or None
+        Where (a support for a reaction, an upper-lower pair for a drift ratio); None: where the peak is
+        largest (ida, fragility of a drift ratio: the largest over the pairs).
     axis : str
         ``x`` or ``y``.
     choice : Choice
@@ -55,6 +57,8 @@ class PlotOptions:
         shape: this many shapes evenly spaced over the run.
     trace : str or None
         shape, animate: draw this node's path over the whole run.
+    dynamic : bool
+        shape, animate: draw the initial state at true scale and magnify the change from it.
     every, fps : int, float
         animate: one frame every `every` stored steps, `fps` frames a second.
     magnify : float or None
@@ -76,6 +80,7 @@ class PlotOptions:
     node: str | None = None
     support: str | None = None
     drift: str | None = None
+    dynamic: bool = False
     axis: str = "x"
     choice: Choice = field(default_factory=Choice)
     all_records: bool = False

@@ -196,7 +196,7 @@ def draw_curves(ax, curves, colours, label=None):
     return lines
 
 
-def draw_chains(ax, deformed, geometry, colour, label=None):
+def draw_chains(ax, deformed, geometry, colour, label=None, linestyle="-", gid="deformed"):
     """Straight lines between the kept nodes along each member, and markers at the nodes on none.
 
     Parameters
@@ -208,13 +208,15 @@ def draw_chains(ax, deformed, geometry, colour, label=None):
     colour
         A matplotlib colour.
     label : str, optional
+    linestyle, gid : str
+        Of the member lines (the gid names them for tests and scripts).
     """
     for k, chain in enumerate(geometry.chains):
-        ax.plot(deformed[chain, 0], deformed[chain, 1], "-", color=colour, linewidth=1.6, marker="o",
-                markersize=3, label=label if k == 0 else None, gid="deformed")
+        ax.plot(deformed[chain, 0], deformed[chain, 1], linestyle, color=colour, linewidth=1.6, marker="o",
+                markersize=3, label=label if k == 0 else None, gid=gid)
     if geometry.markers:
         ax.plot(deformed[geometry.markers, 0], deformed[geometry.markers, 1], "o", color=colour, markersize=5,
-                linestyle="none", label=None if geometry.chains else label, gid="deformed")
+                linestyle="none", label=None if geometry.chains else label, gid=gid)
 
 
 def name_nodes(ax, deformed, names):

@@ -115,7 +115,7 @@ def time_index(times, time):
     return int(np.argmin(np.abs(times - time)))
 
 
-def element_curves(ds, run_index, time_indices, magnify=1.0, points=POINTS):
+def element_curves(ds, run_index, time_indices, magnify=1.0, points=POINTS, base=None):
     """Every element's cubic at some stored times of one run, drawn at a magnification.
 
     Parameters
@@ -130,6 +130,8 @@ def element_curves(ds, run_index, time_indices, magnify=1.0, points=POINTS):
         Factor on the displacement from the reference configuration (1: true scale).
     points : int
         Points along each element.
+    base : int, optional
+        An index along ``time``: magnify the change from that state instead (drawn at true scale).
 
     Returns
     -------
@@ -142,7 +144,12 @@ def element_curves(ds, run_index, time_indices, magnify=1.0, points=POINTS):
     u = ds["mesh_displacement"].isel(at).transpose("time", "mesh_node", "axis").values
     slope = ds["end_slope"].isel(at).transpose("time", "element", "element_end", "axis").values
     reference, tangent = _reference_ends(ds), reference_tangent(ds)[:, None, :]
-    ends = reference + magnify * u[:, _end_nodes(ds)]
+    moved = np.zeros_like(u[0])
+    if base is not None:  # the base state at true scale, the change from it magnified
+        at = {**run_index, "time": base}
+        moved = ds["mesh_displacement"].isel(at).transpose("mesh_node", "axis").values
+        tangent = ds["end_slope"].isel(at).transpose("element", "element_end", "axis").values
+    ends = reference + moved[_end_nodes(ds)] + magnify * (u[:, _end_nodes(ds)] - moved[_end_nodes(ds)])
     slopes = tangent + magnify * (slope - tangent)
     return hermite_curve(ends, slopes, element_length(ds), points)
 

@@ -17,7 +17,7 @@ from ._frame import (Geometry, draw_chains, draw_curves, draw_layout, frame_geom
 from ._geometry import element_curves, has_shapes, time_index
 from ._result import NO_HISTORIES, RUN_AXES, choose_run
 
-__all__ = ["SHAPE_FRACTION", "PARTIAL", "STRAIGHT", "Shape", "shape_data", "check_magnify", "parse_times",
+__all__ = ["SHAPE_FRACTION", "PARTIAL", "STRAIGHT", "Shape", "shape_data", "draw_base", "check_magnify", "parse_times",
            "shape_times", "plot_shape"]
 
 SHAPE_FRACTION = 0.1
@@ -60,6 +60,8 @@ class Shape:
     trace_node : str or None
     static : bool
         A static result (no time axis: the cubic cannot be stored).
+    dynamic : bool
+        `position` is the initial state (t = 0) and `displacements` the change from it (``--dynamic``).
     index : dict
         The run: axis name -> index, for ``Dataset.isel``.
     """
@@ -77,6 +79,7 @@ class Shape:
     trace_node: str | None = None
     static: bool = False
     index: dict | None = None
+    dynamic: bool = False
 
     @property
     def time(self):
@@ -237,24 +240,31 @@ def shape_data(ds, options, every=None):
     for k, i in enumerate(indices):
         if not np.isfinite(shown[k]).all():
             raise SeisframeError(f"the run has no finite displacement at t = {ds['time'].values[i]:g} s ({run.label})")
+    dynamic = options.dynamic
+    if dynamic:
+        if static:
+            raise SeisframeError("--dynamic: a static result has no motion about its initial state")
+        position, u = position + u[0], u - u[0]  # the initial state at true scale, the change magnified
+        shown = u[indices]
     magnify = check_magnify(options.magnify)
     factor = magnify or shape_magnification(position, shown, SHAPE_FRACTION)
     times = (None,) if static else tuple(float(t) for t in ds["time"].values[indices])
     return Shape(
-        position=position, displacements=shown, times=times,
+        position=position, displacements=shown, times=times, dynamic=dynamic,
         peak_time=not static and not [f for f in _asked(options) if f != "--trace"], magnify=factor,
         auto=magnify is None, geometry=frame_geometry(ds, names), run=run.label,
-        curves=element_curves(ds, run.index, indices, factor) if has_shapes(ds) else None,
+        curves=element_curves(ds, run.index, indices, factor, base=0 if dynamic else None) if has_shapes(ds) else None,
         trace=None if options.trace is None else _trace(names, position, u, options.trace, factor),
         trace_node=options.trace, static=static, index=run.index)
 
 
 def scale_words(s):
     """How the displacements are drawn: ``true scale`` or ``displacement × m`` (and why)."""
+    what = "change from the initial state (t = 0, drawn dashed)" if s.dynamic else "displacement"
     if s.magnify == 1.0:
-        return "true scale"
+        return f"{what}, true scale" if s.dynamic else "true scale"
     auto = f" (auto: the largest is {SHAPE_FRACTION * 100:g} % of the frame size)" if s.auto else ""
-    return f"displacement × {s.magnify:.4g}{auto}"
+    return f"{what} × {s.magnify:.4g}{auto}"
 
 
 def _when(s):
@@ -336,6 +346,20 @@ def _colourbar(fig, ax, times):
     bar.set_ticks(times if len(times) <= 12 else bar.get_ticks())
 
 
+def draw_base(ax, ds, s):
+    """The configuration the displacements are drawn from, dashed: the reference one, or with
+    ``--dynamic`` the initial state at true scale (by the element's cubic where the result keeps shapes)."""
+    if not s.dynamic:
+        draw_layout(ax, ds)
+    elif s.curves is not None:
+        initial = element_curves(ds, s.index, [0], 1.0)[0]
+        for k, curve in enumerate(initial):
+            ax.plot(curve[:, 0], curve[:, 1], "--", color="tab:gray", linewidth=0.9,
+                    label="initial state (t = 0)" if k == 0 else None, gid="initial")
+    else:
+        draw_chains(ax, s.position, s.geometry, "tab:gray", "initial state (t = 0)", linestyle="--", gid="initial")
+
+
 def plot_shape(ds, options, name):
     """Draw the deformed frame at one or more times: the element's cubic where the result keeps shapes,
     straight lines between kept nodes otherwise.
@@ -354,7 +378,7 @@ def plot_shape(ds, options, name):
     s = shape_data(ds, options)
     fig = new_figure(options.size)
     ax = fig.subplots()
-    draw_layout(ax, ds)
+    draw_base(ax, ds, s)
     draw_shape(ax, s, time_colours(s.times))
     name_nodes(ax, s.drawn[-1] if len(s.times) == 1 else s.position, s.geometry.names)
     if len(s.times) > 1:
