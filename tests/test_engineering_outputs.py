@@ -316,7 +316,7 @@ def test_a_peaks_only_result_says_it_keeps_no_histories(shaken, tmp_path, kind):
 def test_a_run_that_stretches_an_element_says_so(tmp_path):
     """A pendulum released from the horizontal, a 1 kg tip mass on a light rod: at the bottom of its
     swing the rod carries 3 m g (the rigid pendulum's closed form), so its chord strain peaks at
-    3 m g / EA = 1 %, from 0 at the start; the run records it (every step) and the campaign says so in
+    3 m g / EA = 1 % (to 0.5 %: it measures 0.1 % below), from 0 at the start; the run records it (every step) and the campaign says so in
     one line; with EA ten times stiffer (0.1 %) it says nothing."""
     import warnings as w
 
@@ -349,8 +349,8 @@ nodes = ["T"]
     with pytest.warns(StrainWarning) as caught:
         ds = run_dataset(pendulum(2943.0, "soft.toml"))
     assert len(caught) == 1 and "1 of 1 runs stretch an element beyond 0.5% chord strain" in str(caught[0].message)
-    np.testing.assert_allclose(ds.peak_chord_strain.values, expected, rtol=0.03)  # the rod's mass and sway
+    np.testing.assert_allclose(ds.peak_chord_strain.values, expected, rtol=5e-3)  # 0.1 % off: the stretch, the rod's mass
     with w.catch_warnings():
         w.simplefilter("error", StrainWarning)
         stiff = run_dataset(pendulum(29430.0, "stiff.toml"))
-    np.testing.assert_allclose(stiff.peak_chord_strain.values, expected / 10, rtol=0.03)
+    np.testing.assert_allclose(stiff.peak_chord_strain.values, expected / 10, rtol=5e-3)
