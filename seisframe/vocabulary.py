@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "Quantity", "QUANTITIES", "OUTPUTS", "HISTORIES",
-    "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS", "STRAIN_LIMIT", "peak_name", "peak_names", "history_dims", "Measure", "MEASURES", "VARIABLES", "attributes",
+    "HISTORY_QUANTITIES", "SCALE_KINDS", "DIAGNOSTICS", "STRAIN_LIMIT", "peak_name", "peak_names", "peak_of", "history_dims", "Measure", "MEASURES", "VARIABLES", "attributes",
 ]
 
 RUN_DIMS = ("variant", "damping", "scale", "record")
@@ -185,10 +185,17 @@ def attributes(name: str) -> dict:
     return {"units": units, "long_name": long_name}
 
 
+def peak_of(name: str) -> tuple:
+    """The history a peak variable is of, and whether it is the dynamic peak: ``peak_dynamic_drift_ratio``
+    → ``("drift_ratio", True)``; the inverse of `peak_name`."""
+    if name.startswith("peak_dynamic_"):
+        return name.removeprefix("peak_dynamic_"), True
+    return name.removeprefix("peak_"), False
+
+
 def history_dims(name: str) -> tuple:
     """The dimensions of a history or peak variable after the run grid's: ``("time", "node", "axis")``
     for ``displacement``, ``("node", "axis")`` for ``peak_displacement``."""
     if name in HISTORIES:
         return ("time", *HISTORIES[name].dims)
-    base = name.removeprefix("peak_dynamic_") if name.startswith("peak_dynamic_") else name.removeprefix("peak_")
-    return HISTORIES[base].dims
+    return HISTORIES[peak_of(name)[0]].dims

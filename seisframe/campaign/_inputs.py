@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 
 from .._errors import SeisframeError, SeisframeWarning
-from ..records import (Record, bandpass, baseline_correct, factor_to_pga, factor_to_sa, intensity_measures, on_grid,
+from ..records import (Record, arias_intensity_history, arias_time, bandpass, baseline_correct, factor_to_pga, factor_to_sa, intensity_measures, on_grid,
                        read_record, remove_mean, resample, response_spectrum, taper, time_scale)
 
 __all__ = ["read_inputs", "is_vertical", "VERTICAL", "applied_measures", "InputFilteredWarning", "processing_note", "time_grid", "unit_ground", "scale_factors", "input_measures",
@@ -150,11 +150,11 @@ class InputTruncatedWarning(SeisframeWarning):
 
 def _arias_until(record, time):
     """The part of a record's Arias intensity felt until `time` (s), and the time (s) its 95 % is reached."""
-    cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (record.acceleration[1:] ** 2 + record.acceleration[:-1] ** 2))])
-    if cumulative[-1] == 0.0:
+    arias = arias_intensity_history(record)
+    if arias[-1] == 0.0:
         return 1.0, 0.0
-    felt = np.interp(time, np.arange(len(cumulative)) * record.dt, cumulative) / cumulative[-1]
-    return float(felt), float(np.interp(0.95, cumulative / cumulative[-1], np.arange(len(cumulative)) * record.dt))
+    felt = np.interp(time, np.arange(len(arias)) * record.dt, arias) / arias[-1]
+    return float(felt), arias_time(record, 0.95)
 
 
 def _warn_truncated(campaign_file, records, end):

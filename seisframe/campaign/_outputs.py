@@ -12,6 +12,7 @@ import numpy as np
 
 from ..solvers import make_outputs
 from ..store import Recording
+from ..vocabulary import peak_of
 
 __all__ = ["recording", "recorder", "histories", "peaks"]
 
@@ -109,8 +110,8 @@ def peaks(rec: Recording, values: dict, bad) -> dict:
     vocabulary declares a dynamic peak; NaN for runs that are not ok (`bad`, (runs,) of bool)."""
     out = {}
     for name in rec.peaks:
-        dynamic = name.startswith("peak_dynamic_")
-        h = values[name.removeprefix("peak_dynamic_") if dynamic else name.removeprefix("peak_")]
+        history, dynamic = peak_of(name)
+        h = values[history]
         change = np.abs(h - h[:, :1]) if dynamic else np.abs(h)
         peak = np.fmax.reduce(change, axis=1) if h.shape[1] else np.full((h.shape[0], *h.shape[2:]), np.nan)
         peak[bad] = np.nan

@@ -265,7 +265,7 @@ def choose_location(variable, node=None, support=None, peaks=None, drift=None):
     chosen : bool
         Whether the user named it (False: the largest peak).
     """
-    dim = next(d for d in ("support", "drift", "node") if d in variable.dims or d == "node")
+    dim = next((d for d in ("support", "drift") if d in variable.dims), "node")
     given = {"node": node, "support": support, "drift": drift}
     for other, value in given.items():
         if other != dim and value is not None:

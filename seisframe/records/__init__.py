@@ -3,7 +3,7 @@
 All quantities are SI: acceleration m/s^2, velocity m/s, displacement m, time s, frequency Hz.
 """
 
-from ._intensity import intensity_measures
+from ._intensity import arias_intensity_history, arias_time, intensity_measures
 from ._process import (
     bandpass,
     baseline_correct,
@@ -37,5 +37,7 @@ __all__ = [
     "factor_to_pga",
     "factor_to_sa",
     "intensity_measures",
+    "arias_intensity_history",
+    "arias_time",
     "response_spectrum",
 ]

@@ -12,7 +12,7 @@ import numpy as np
 from ._process import pga
 from ._read import STANDARD_GRAVITY
 
-__all__ = ["intensity_measures"]
+__all__ = ["intensity_measures", "arias_intensity_history", "arias_time"]
 
 
 def _cumulative_trapezoid(y, dx):
@@ -22,6 +22,17 @@ def _cumulative_trapezoid(y, dx):
     out[0] = 0.0
     np.cumsum(dx * (y[1:] + y[:-1]) / 2.0, out=out[1:])
     return out
+
+
+def arias_intensity_history(record):
+    """The Arias intensity accumulated up to each sample, ``pi / (2 g) * integral_0^t a^2 dt``, m/s."""
+    return math.pi / (2.0 * STANDARD_GRAVITY) * _cumulative_trapezoid(record.acceleration ** 2, record.dt)
+
+
+def arias_time(record, fraction):
+    """The first time (s) at which the record has `fraction` of its Arias intensity (0 for no motion)."""
+    arias = arias_intensity_history(record)
+    return 0.0 if arias[-1] == 0.0 else float(_crossing(arias, record.dt, fraction * arias[-1]))
 
 
 def intensity_measures(record):
@@ -43,7 +54,7 @@ def intensity_measures(record):
     a, dt = record.acceleration, record.dt
     velocity = _cumulative_trapezoid(a, dt)
     displacement = _cumulative_trapezoid(velocity, dt)
-    arias = math.pi / (2.0 * STANDARD_GRAVITY) * _cumulative_trapezoid(a * a, dt)
+    arias = arias_intensity_history(record)
     return {
         "pga": pga(record),
         "pgv": float(np.max(np.abs(velocity))),

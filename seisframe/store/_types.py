@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..vocabulary import HISTORIES, peak_names
+from ..vocabulary import HISTORIES, peak_names, peak_of
 
 __all__ = ["MeshLayout", "Recording", "FrameInfo", "StaticResult", "ModalResult", "RecordInfo", "DynamicResult"]
 
@@ -90,7 +90,7 @@ class Recording:
 
     def shape(self, name) -> tuple:
         """The sizes of a history's (or a peak's) dimensions after time: (node, 2), (), ..."""
-        base = name.removeprefix("peak_dynamic_").removeprefix("peak_")
+        base = name if name in HISTORIES else peak_of(name)[0]
         sizes = {"node": len(self.nodes), "support": self.n_supports, "axis": 2, "drift": len(self.drifts),
                  "mesh_node": self.n_mesh_nodes, "element": self.n_elements, "element_end": 2}
         return tuple(sizes[d] for d in HISTORIES[base].dims)
