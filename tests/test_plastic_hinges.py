@@ -536,6 +536,44 @@ def test_deteriorating_imk_column_under_el_centro_against_opensees():
     assert out["dissipated_energy"][0] == pytest.approx(energy, rel=1e-4)
 
 
+def test_an_imk_hinge_that_loses_its_strength_leaves_a_mechanism_that_moves_freely():
+    """The deteriorating column at El Centro x 3: its hinge spends its energy at 2.61 s and IMKBilin sets
+    its moment to 0 within that step, a jump no Newton iteration can straddle (before, the run failed
+    there). The loss is carried into the committed state and the step done again: the run goes on.
+    Up to the loss: OpenSeesPy to 1e-4 of the peak, the loss at the same sample. After it the column is
+    a mechanism (no moment at its base, no gravity): its top moves as a free mass, x + ∬a_g linear in t
+    (measured 1e-8 m over a 0.8 m drift). OpenSees is no reference there: its failed hinge keeps the
+    tangent of its last trial (a secant of 1e19) and its displacement-increment test accepts the
+    unbalanced steps, so its top stays still."""
+    from scipy.integrate import cumulative_trapezoid
+
+    ag, dt = _el_centro()
+    ag = 3.0 * ag
+    imk = HingeLawSpec(law="imk", yield_moment=8.0e4, stiffness=1.0e8, theta_p=0.01, theta_pc=0.1, capping=1.1,
+                       residual=0.3, deterioration=[60.0, 60.0, 120.0])
+    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"}, {"p": imk},
+                 masses={"B": TOP_MASS}, elements=2, section=COLUMN)
+    frame = {"nodes": {"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, "supports": {"A": "fixed"}, "masses": {"B": TOP_MASS},
+             "members": [dict(COLUMN, elements=2, hinges={"start": ("IMKBilin", *imk.hinge_law().imk_arguments())},
+                              **{"from": "A", "to": "B"})]}
+    x, _, moment = opensees_hinges.transient(frame, ag, dt, "B")
+    lost = np.flatnonzero(moment[1:, 0] == 0.0)[0] + 1
+    out = run_many(m, "linear", "newmark", make_outputs(m, ["B"]), ag[None, :], dt, np.zeros(m.n_coordinates),
+                   quantities=("displacement",), tolerance=1e-10)
+    assert out["status"][0] == "ok"
+    ours, hinge_moment = out["displacement"][0, :, 0], out["hinge_moment"][0, :, 0]
+    assert np.flatnonzero(hinge_moment[1:] == 0.0)[0] + 1 == lost
+    assert np.all(hinge_moment[lost:] == 0.0)
+    assert np.abs(ours[:lost] - x[:lost]).max() <= 1e-4 * np.abs(x[:lost]).max()
+    t = np.arange(ag.size) * dt
+    ground = cumulative_trapezoid(cumulative_trapezoid(ag, t, initial=0.0), t, initial=0.0)
+    after = slice(lost + 1, None)
+    free = ours[after] + ground[after]
+    line = np.polyval(np.polyfit(t[after], free, 1), t[after])
+    assert np.ptp(ours[after]) > 0.5  # it moves
+    assert np.abs(free - line).max() <= 1e-6 * np.ptp(ours[after])
+
+
 def test_hht_with_hinges_against_opensees():
     """HHT-α on the yielding column against OpenSees's ``HHT 1 + α``. Elastic (M_y large) the two are
     one scheme: to 1e-5 of the peaks at α = −0.05 and −0.3 (measured 6.6e-7). Yielding they differ by

@@ -49,7 +49,7 @@ from .._jit import jit
 __all__ = [
     "ELASTIC_PLASTIC", "BILINEAR", "IMK", "PARAMETERS", "STATE", "THETA", "MOMENT", "TANGENT", "IMK_PARAMETERS",
     "IMK_STATE", "elastic_plastic_trial", "bilinear_trial", "imk_trial", "hinge_start", "hinge_trial", "commit",
-    "hinge_history",
+    "hinge_history", "imk_failure_met", "imk_apply_failure", "hinge_failure_met", "hinge_apply_failure",
 ]
 
 ELASTIC_PLASTIC, BILINEAR, IMK = 0, 1, 2
@@ -421,6 +421,48 @@ def hinge_trial(law, parameters, committed, rotation, trial):
     if law == BILINEAR:
         return bilinear_trial(parameters, committed, rotation, trial)
     return imk_trial(parameters, committed, rotation, trial)
+
+
+@jit
+def imk_failure_met(committed, trial):
+    """The loss of strength a trial meets that its committed state has not: IMKBilin's failure state
+    (3 positive side, 4 negative side, 5 both: its energy spent), else 0.
+
+    IMKBilin sets the moment to 0 within the step that crosses the limit: a jump with no rotation
+    between, which no Newton iteration on the residual can straddle (the iterates flip between the
+    branch with the moment and the one without, the secant tangent driving the step to nothing).
+    OpenSees's displacement-increment test accepts such a step with the jump unbalanced; seisframe
+    carries the loss into the committed state (`imk_apply_failure`) and does the step again.
+    """
+    failure = trial[_FAILURE]
+    if failure < 3 or failure == committed[_FAILURE]:
+        return 0.0
+    return failure
+
+
+@jit
+def imk_apply_failure(committed, failure):
+    """Give the committed state the failure state `failure` (`imk_failure_met`) so that the step, done
+    again from its start, is taken on the law as it is after the loss, continuous through the step."""
+    committed[_FAILURE] = failure
+    if failure == 5:
+        committed[TANGENT] = _TANGENT_FLOOR
+
+
+@jit
+def hinge_failure_met(law, committed, trial):
+    """The loss of strength of law code ``law`` that a trial meets (`imk_failure_met`; the other laws
+    lose none: 0)."""
+    if law == IMK:
+        return imk_failure_met(committed, trial)
+    return 0.0
+
+
+@jit
+def hinge_apply_failure(law, committed, failure):
+    """Carry a loss of strength met by a trial (`hinge_failure_met`, not 0) into the committed state."""
+    if law == IMK:
+        imk_apply_failure(committed, failure)
 
 
 @jit

@@ -30,12 +30,13 @@ import math
 
 import numpy as np
 
-from ..hinges._kernels import MOMENT, STATE, TANGENT, THETA, commit, hinge_start, hinge_trial  # noqa: F401
+from ..hinges._kernels import (MOMENT, STATE, TANGENT, THETA, commit, hinge_apply_failure,  # noqa: F401
+                               hinge_failure_met, hinge_start, hinge_trial)
 from .._jit import jit
 
 __all__ = ["hinge_slopes", "hinge_rotation", "rotation_gradient", "rotation_hessian", "hinge_states",
            "start_hinges", "add_hinge_force", "add_hinge_tangent_band", "add_hinge_tangent_dense", "commit_hinges",
-           "hinge_energy_step"]
+           "hinge_energy_step", "note_failures", "settle_failures"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -175,6 +176,27 @@ def hinge_energy_step(committed, trial):
     for h in range(committed.shape[0]):
         total += 0.5 * (committed[h, MOMENT] + trial[h, MOMENT]) * (trial[h, THETA] - committed[h, THETA])
     return total
+
+
+@jit
+def note_failures(system, committed, trial, met):
+    """Keep in ``met`` (n_hinges,) the loss of strength each hinge's trial meets
+    (`seisframe.hinges.hinge_failure_met`), the largest over the trials of a step."""
+    for h in range(committed.shape[0]):
+        met[h] = max(met[h], hinge_failure_met(system.hinge_law[h], committed[h], trial[h]))
+
+
+@jit
+def settle_failures(system, committed, met):
+    """Carry into the committed states the losses of strength that the trials of a failed step met
+    (`note_failures`): True if there was any, and the step should be done again from its start on the
+    laws as they are after it."""
+    any_loss = False
+    for h in range(committed.shape[0]):
+        if met[h] != 0.0:
+            hinge_apply_failure(system.hinge_law[h], committed[h], met[h])
+            any_loss = True
+    return any_loss
 
 
 @jit

@@ -21,7 +21,7 @@ import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force, largest_chord_strain
 from ._hinge_forces import (MOMENT, THETA, add_hinge_force, add_hinge_tangent_band, commit_hinges,
-                            hinge_energy_step, hinge_states, start_hinges)
+                            hinge_energy_step, hinge_states, note_failures, settle_failures, start_hinges)
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
 from ._record import divergence_code, effective_load, is_diverged, mark_lost, record_state
 from .._jit import jit
@@ -131,7 +131,7 @@ def record_hinges(system, committed, k, rotation, moment):
 
 @jit
 def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt, alpha,
-             tolerance, max_iterations, committed, trial, newton):
+             tolerance, max_iterations, committed, trial, met, newton):
     """One HHT-α step from (u, v, a), ``force`` = f(u), under the ground acceleration g0 → g1 (m/s^2).
 
     On OK, (u1, v1, a1) is the new state, the hinges' trial states are its own and ``force`` is f(u1)
@@ -161,6 +161,8 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
             a1[i] = c0 * (u1[i] - u[i] - dt * v[i]) - c2 * a[i]
             v1[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * a1[i])
         _hinged_force(system, u1, committed, trial, force)
+        if hinged:
+            note_failures(system, committed, trial, met)
         band_matvec(system.damping, v1, work)
         for i in range(n):
             residual[i] = (1.0 + alpha) * (work[i] + force[i] - load[i])
@@ -203,8 +205,25 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
 
 
 @jit
+def _advance_settling(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
+                      alpha, tolerance, max_iterations, committed, trial, met, newton):
+    """`_advance`, and once more from the step's start if its Newton failed on a hinge that lost its
+    strength within the step (`settle_failures`: the moment's jump no iteration can straddle). Used on
+    the finest cut only, so that the loss is placed within 2^-`MAX_CUTS` of a step of where the law
+    meets it, and an iterate that strays past a limit on a coarser step does not fail a hinge."""
+    met[:] = 0.0
+    code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
+                    alpha, tolerance, max_iterations, committed, trial, met, newton)
+    if code == FAILED and settle_failures(system, committed, met):
+        _hinged_force(system, u, committed, trial, force)  # f(u) on the laws after the event
+        code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
+                        alpha, tolerance, max_iterations, committed, trial, met, newton)
+    return code
+
+
+@jit
 def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt, alpha,
-         tolerance, max_iterations, committed, trial, newton, energy):
+         tolerance, max_iterations, committed, trial, met, newton, energy):
     """The step from (u, v, a) as 2, 4, ... 2^`MAX_CUTS` sub-steps (ground acceleration linear from g0
     to g1), each committing the hinges and adding their work to ``energy[0]``; the first cut that
     converges leaves its end state in (u1, v1, a1) and f(u1) in ``force``. FAILED (hinges and
@@ -221,9 +240,14 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
         work_done = 0.0
         code = OK
         for j in range(parts):
-            code = _advance(system, ut, vt, at, ft, u1, v1, a1, load, old, residual, delta, work, jacobian,
-                            g0 + (g1 - g0) * j / parts, g0 + (g1 - g0) * (j + 1) / parts, dt / parts, alpha,
-                            tolerance, max_iterations, committed, trial, newton)
+            h0, h1 = g0 + (g1 - g0) * j / parts, g0 + (g1 - g0) * (j + 1) / parts
+            if cut < MAX_CUTS:
+                code = _advance(system, ut, vt, at, ft, u1, v1, a1, load, old, residual, delta, work, jacobian, h0,
+                                h1, dt / parts, alpha, tolerance, max_iterations, committed, trial, met, newton)
+            else:  # the finest cut: a hinge that lost its strength within a sub-step loses it at its start
+                code = _advance_settling(system, ut, vt, at, ft, u1, v1, a1, load, old, residual, delta, work,
+                                         jacobian, h0, h1, dt / parts, alpha, tolerance, max_iterations, committed,
+                                         trial, met, newton)
             if code != OK:
                 break
             work_done += hinge_energy_step(committed, trial)
@@ -271,6 +295,7 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
     c1 = gamma / (beta * dt)
     u, v, a = u0.copy(), v0.copy(), np.empty(n)
     committed, trial = hinge_states(system.hinge_law.shape[0])
+    met = np.zeros(system.hinge_law.shape[0])
     start_hinges(system, u, committed, trial)
     if not initial_acceleration(system, u, v, ground_acceleration[0], a):
         _lost(0, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
@@ -291,13 +316,13 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
     for step in range(1, n_steps + 1):
         g0, g1 = ground_acceleration[step - 1], ground_acceleration[step]
         code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                        alpha, tolerance, max_iterations, committed, trial, newton)
+                        alpha, tolerance, max_iterations, committed, trial, met, newton)
         if code == OK and hinged:
             energy[0] += hinge_energy_step(committed, trial)
             commit_hinges(trial, committed)
         elif code == FAILED and hinged:
             code = _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                        alpha, tolerance, max_iterations, committed, trial, newton, energy)
+                        alpha, tolerance, max_iterations, committed, trial, met, newton, energy)
         lost_at = step // outputs.every + (step % outputs.every > 0)
         if code == NON_FINITE:
             _lost(lost_at, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
