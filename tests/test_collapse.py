@@ -21,7 +21,7 @@ file = "{ELCENTRO.as_posix()}"
 [scale]
 factor = [FACTORS]
 [analysis]
-formulation = "linear"
+formulation = "FORMULATION"
 dt = 0.01
 duration = 3.0
 COLLAPSE
@@ -33,9 +33,10 @@ drifts = [["B", "A"], ["C", "D"]]
 """
 
 
-def campaign(tmp_path, factors="0.5, 1.0, 2.0", collapse="", name="c.toml"):
+def campaign(tmp_path, factors="0.5, 1.0, 2.0", collapse="", name="c.toml", formulation="linear"):
     path = tmp_path / name
-    path.write_text(SHAKEN.replace("FACTORS", factors).replace("COLLAPSE", collapse))
+    path.write_text(SHAKEN.replace("FACTORS", factors).replace("COLLAPSE", collapse)
+                    .replace("FORMULATION", formulation))
     return load_campaign(path)
 
 
@@ -45,15 +46,25 @@ def free(tmp_path_factory):
     return run_dataset(campaign(tmp_path_factory.mktemp("free")))
 
 
-def limited(tmp_path, limit):
-    return run_dataset(campaign(tmp_path, collapse=f"collapse = {{ drift = {limit!r} }}"))
+@pytest.fixture(scope="module")
+def free_ancf(tmp_path_factory):
+    """The same in `ancf`, whose runs go one at a time through the kernels that stop at the collapse."""
+    return run_dataset(campaign(tmp_path_factory.mktemp("free"), formulation="ancf"))
 
 
-def test_a_run_collapses_exactly_when_and_where_its_drift_passes_the_limit(free, tmp_path):
+def limited(tmp_path, limit, formulation="linear"):
+    return run_dataset(campaign(tmp_path, collapse=f"collapse = {{ drift = {limit!r} }}", formulation=formulation))
+
+
+@pytest.mark.parametrize("formulation", ["linear", "ancf"])
+def test_a_run_collapses_exactly_when_and_where_its_drift_passes_the_limit(free, free_ancf, tmp_path, formulation):
+    """`linear` runs batched and is cut after the run; `ancf` stops inside the kernel at the record that
+    passes the limit: both end exactly where the free run's drift first passed it."""
+    free = free_ancf if formulation == "ancf" else free
     peak = free.peak_drift_ratio.max("drift")
     assert (free.status == "ok").all()
     limit = float(peak.sel(scale=1.0).min()) * 0.9  # between the scales' peaks: some runs collapse, others not
-    ds = limited(tmp_path, limit)
+    ds = limited(tmp_path, limit, formulation)
     collapsed = (peak > limit).values
     assert collapsed.any() and not collapsed.all()
     np.testing.assert_array_equal(ds.status.values == "collapsed", collapsed)

@@ -574,6 +574,43 @@ def test_an_imk_hinge_that_loses_its_strength_leaves_a_mechanism_that_moves_free
     assert np.abs(free - line).max() <= 1e-6 * np.ptp(ours[after])
 
 
+@pytest.mark.parametrize("integrator", ["newmark", "central-difference"])
+def test_a_hinged_run_stops_inside_the_kernel_at_the_record_whose_drift_passes_the_collapse_limit(integrator):
+    """The yielding column under El Centro x 2 with a collapse drift between its records: the kernel
+    returns `collapsed` at the first record whose |drift| = |x_B − x_A|/h passes it (computed here from
+    the free run's records), its records up to there are the free run's bit for bit, NaN after, and
+    the hinges' work stops there (less than the free run's: the rest of the record was not run)."""
+    ag, dt = _el_centro()
+    ag = 2.0 * ag
+    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"},
+                 {"p": law("bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=2, section=COLUMN)
+    if integrator == "central-difference":
+        dt_run = 0.5 * critical_step(m, "linear")
+        every = max(1, int(round(dt / dt_run)))
+        dt_run = dt / every
+        ag = np.interp(np.arange(every * (ag.size - 1) + 1) * dt_run, np.arange(ag.size) * dt, ag)
+    else:
+        dt_run, every = dt, 1
+    runs = {}
+    for limit in (math.inf, None):
+        if limit is None:  # between the free run's peak and its first records
+            drift = np.abs(runs[math.inf]["displacement"][0, :, 0]) / HEIGHT
+            limit = 0.5 * drift.max()
+        outputs = make_outputs(m, ["A", "B"], every, drifts=[("B", "A")], collapse_drift=limit)
+        runs[limit] = run_many(m, "linear", integrator, outputs, ag[None, :], dt_run, np.zeros(m.n_coordinates),
+                               quantities=("displacement",))
+    free, stopped = runs[math.inf], runs[limit]
+    assert free["status"][0] == "ok" and stopped["status"][0] == "collapsed"
+    assert stopped["stop_reason"][0] == "collapse drift ratio passed"
+    drift = np.abs(free["displacement"][0, :, 2] - free["displacement"][0, :, 0]) / HEIGHT
+    k = int(np.argmax(drift > limit))
+    assert 0 < k < drift.size - 1
+    for name in ("displacement", "hinge_rotation", "hinge_moment"):
+        np.testing.assert_array_equal(stopped[name][0, : k + 1], free[name][0, : k + 1], err_msg=name)
+        assert np.isnan(stopped[name][0, k + 1:]).all(), name
+    assert 0.0 < stopped["dissipated_energy"][0] < free["dissipated_energy"][0]
+
+
 def test_hht_with_hinges_against_opensees():
     """HHT-α on the yielding column against OpenSees's ``HHT 1 + α``. Elastic (M_y large) the two are
     one scheme: to 1e-5 of the peaks at α = −0.05 and −0.3 (measured 6.6e-7). Yielding they differ by

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from ..solvers import run_many
@@ -107,7 +109,8 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
         Threads inside the batch (1 when the schedule already spreads batches over the cores).
     """
     a = task.analysis
-    outputs, raw = recorder(task.recording, task.model, task.direction)
+    outputs, raw = recorder(task.recording, task.model, task.direction,
+                            a.collapse.drift if a.collapse is not None else math.inf)
     result = run_many(task.model, a.formulation, a.integrator, outputs, task.ground, task.dt, task.initial,
                       alpha=task.alpha, beta=task.beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
                       max_iterations=a.max_iterations, modes=a.modes, quantities=raw, workers=workers,

@@ -3,11 +3,13 @@
 A run collapses at the first stored sample where the absolute drift ratio of any ``[output] drifts``
 pair passes the limit; so does, at its first lost sample, a run the kernels lost to a runaway
 displacement (beyond ``system.divergence_limit``: a motion that runs away, not a non-finite state or
-a Newton failure, which stay ``diverged`` and ``failed``). The check is made after the run, on the
-samples the kernels stored (every ``[output] every`` steps): the kernels run to the end (or until they
-lose the run), and the records after the collapse sample are set to NaN, as they are after a diverged
-run's stop, so that the histories, the peaks (what the run reached up to its collapse) and the member
-forces all end there.
+a Newton failure, which stay ``diverged`` and ``failed``). The kernels that run one run at a time (a
+frame with plastic hinges, `ancf`) stop a run at that record themselves (`seisframe.solvers.run_many`
+with the outputs' collapse drift), so a collapsed run costs only its time to collapse; the batched
+linear kernels run to the end. Either way the check is made here, after the run, on the samples the
+kernels stored (every ``[output] every`` steps), and the records after the collapse sample are NaN,
+as they are after a diverged run's stop, so that the histories, the peaks (what the run reached up to
+its collapse) and the member forces all end there.
 """
 from __future__ import annotations
 

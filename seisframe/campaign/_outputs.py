@@ -11,6 +11,8 @@ sample) and the floor spectra of the kept nodes (`run_values`).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..records import response_spectrum
@@ -46,8 +48,10 @@ def _recorded_nodes(rec: Recording, model) -> list:
     return list(dict.fromkeys(wanted))
 
 
-def recorder(rec: Recording, model, direction="x"):
-    """What the kernels record for a `Recording`: their `Outputs` and the raw quantities.
+def recorder(rec: Recording, model, direction="x", collapse_drift=math.inf):
+    """What the kernels record for a `Recording`: their `Outputs` and the raw quantities; with a finite
+    `collapse_drift` (1) the kernels that can stop a run at its collapse (`seisframe.solvers.run_many`)
+    stop it at the first record where a drift pair passes it.
 
     The displacement columns are the recorded nodes' x and y, then (with shapes) every element's slopes,
     then (for member forces) the 8 coordinates of each member's end elements (`_member_columns`)."""
@@ -58,7 +62,8 @@ def recorder(rec: Recording, model, direction="x"):
     if {"reaction", "base_shear"} & set(rec.quantities):
         raw.add("reaction")
     order = ("displacement", "velocity", "acceleration", "reaction")
-    outputs = make_outputs(model, _recorded_nodes(rec, model), rec.every, direction, slopes=rec.shapes)
+    outputs = make_outputs(model, _recorded_nodes(rec, model), rec.every, direction, slopes=rec.shapes,
+                           drifts=rec.drifts, collapse_drift=collapse_drift)
     if rec.member_forces:
         index = member_coordinates(model).reshape(-1)
         outputs = outputs._replace(index=np.ascontiguousarray(np.concatenate([outputs.index, index])),

@@ -7,7 +7,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from .._errors import SeisframeError
-from ..vocabulary import DIVERGED, FAILED, OK
+from ..vocabulary import COLLAPSED, DIVERGED, FAILED, OK
 from ._batch import central_difference_batch, explicit_factor, implicit_batch, implicit_factor
 from ._explicit import central_difference_hinged_run, central_difference_run
 from ._implicit import implicit_hinged_run, implicit_run
@@ -20,10 +20,11 @@ from ._system import damping_matrix, make_system
 __all__ = ["STATUS", "equilibrium", "static_support_forces", "rayleigh_coefficients", "modal_damping_ratios",
            "critical_step", "run_many"]
 
-STATUS = (OK, DIVERGED, FAILED, DIVERGED)
-"""The status of a kernel's return code (its index): ok, diverged, failed, diverged."""
+STATUS = (OK, DIVERGED, FAILED, DIVERGED, COLLAPSED)
+"""The status of a kernel's return code (its index): ok, diverged, failed, diverged, collapsed."""
 
-STOP_REASONS = ("", "runaway displacement", "Newton did not converge (or a singular matrix)", "non-finite state")
+STOP_REASONS = ("", "runaway displacement", "Newton did not converge (or a singular matrix)", "non-finite state",
+                "collapse drift ratio passed")
 """Why a run stopped, by return code."""
 
 

@@ -12,9 +12,9 @@ import numpy as np
 
 from ._forces import internal_force
 from ._hinge_forces import add_hinge_force, commit_hinges, hinge_energy_step, hinge_states, start_hinges
-from ._implicit import FAILED, OK, _lost, initial_acceleration, record_hinges
+from ._implicit import COLLAPSED, FAILED, OK, _lost, initial_acceleration, record_hinges
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec_add
-from ._record import divergence_code, effective_load, is_diverged, record_state
+from ._record import divergence_code, effective_load, is_diverged, passed_collapse, record_state
 from .._jit import jit
 
 __all__ = ["central_difference_run", "central_difference_hinged_run"]
@@ -73,6 +73,10 @@ def central_difference_hinged_run(system, outputs, ground_acceleration, dt, u0, 
             record_state(system, outputs, step // outputs.every, u, v, a, ground_acceleration[step],
                          displacement, velocity, acceleration, reaction)
             record_hinges(system, committed, step // outputs.every, hinge_rotation, hinge_moment)
+            if passed_collapse(outputs, u):
+                _lost(step // outputs.every + 1, displacement, velocity, acceleration, reaction, hinge_rotation,
+                      hinge_moment)
+                return COLLAPSED
         previous, u, following = u, following, previous
         if is_diverged(u, system.divergence_limit):
             k = (step + 1) // outputs.every + ((step + 1) % outputs.every > 0)

@@ -23,15 +23,17 @@ from ._forces import add_axial_tangent_band, internal_force, largest_chord_strai
 from ._hinge_forces import (MOMENT, THETA, add_hinge_force, add_hinge_tangent_band, commit_hinges,
                             hinge_energy_step, hinge_states, note_failures, settle_failures, start_hinges)
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
-from ._record import divergence_code, effective_load, is_diverged, mark_lost, record_state
+from ._record import divergence_code, effective_load, is_diverged, mark_lost, passed_collapse, record_state
 from .._jit import jit
 
 __all__ = ["hht_parameters", "implicit_run", "implicit_hinged_run", "initial_acceleration", "MAX_CUTS",
            "record_hinges"]
 
-OK, DIVERGED, FAILED, NON_FINITE = 0, 1, 2, 3
+OK, DIVERGED, FAILED, NON_FINITE, COLLAPSED = 0, 1, 2, 3, 4
 """Return codes: diverged is a runaway displacement, non-finite a state with NaN or inf (both the
-status `diverged`); failed: Newton did not converge, or a matrix was singular."""
+status `diverged`); failed: Newton did not converge, or a matrix was singular; collapsed: a recorded
+drift ratio passed the outputs' collapse drift (`seisframe.solvers._record.passed_collapse`), and the
+run stopped there."""
 
 MAX_CUTS = 4
 """A step of a frame with plastic hinges whose Newton fails is retried as 2, 4, ... 2^MAX_CUTS sub-steps."""
@@ -342,6 +344,10 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
             record_state(system, outputs, step // outputs.every, u, v, a, ground_acceleration[step], displacement,
                          velocity, acceleration, reaction)
             record_hinges(system, committed, step // outputs.every, hinge_rotation, hinge_moment)
+            if passed_collapse(outputs, u):
+                _lost(step // outputs.every + 1, displacement, velocity, acceleration, reaction, hinge_rotation,
+                      hinge_moment)
+                return COLLAPSED
     return OK
 
 
@@ -391,7 +397,8 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
     -------
     int
         0 ok, 1 diverged (runaway displacement), 2 failed (Newton or a singular matrix), 3 diverged
-        (non-finite state).
+        (non-finite state), 4 collapsed (the records end at the one whose drift passed the outputs'
+        collapse drift).
     """
     none = np.empty((displacement.shape[0], 0))
     return implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations,

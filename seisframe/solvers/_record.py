@@ -6,7 +6,8 @@ import numpy as np
 from ._forces import add_axial_force
 from .._jit import jit
 
-__all__ = ["record_state", "mark_lost", "is_diverged", "divergence_code", "effective_load", "support_forces"]
+__all__ = ["record_state", "mark_lost", "is_diverged", "divergence_code", "effective_load", "support_forces",
+           "passed_collapse"]
 
 
 
@@ -54,6 +55,20 @@ def support_forces(system, u, v, a, ground_acceleration, out):
     if system.nonlinear:
         add_axial_force(u, system.position_index, system.reaction_index, system.chord, system.length,
                         system.rigidity, out)
+
+
+@jit
+def passed_collapse(outputs, u):
+    """True when the absolute drift ratio of a pair of ``outputs`` at the displacement u is beyond its
+    collapse drift: ``|u_upper,x − u_lower,x| / h``, computed as the campaign computes it from the
+    records (`seisframe.campaign._outputs.drift_ratios`), so that both find the same record."""
+    index = outputs.drift_index
+    for p in range(index.shape[0]):
+        upper = u[index[p, 0]] if index[p, 0] >= 0 else 0.0
+        lower = u[index[p, 1]] if index[p, 1] >= 0 else 0.0
+        if abs((upper - lower) / outputs.drift_height[p]) > outputs.collapse_drift:
+            return True
+    return False
 
 
 @jit

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from collections import namedtuple
 
+import math
+
 import numpy as np
 
 from .._errors import SeisframeError
@@ -29,9 +31,13 @@ plastic hinges (`seisframe.model.Model.hinge_index`, law codes and parameters; n
 whether their rotation is linear in the coordinates (`linear`, `pdelta`) or exact (`ancf`), which
 `seisframe.solvers._hinge_forces` reads; K holds none of their stiffness."""
 
-Outputs = namedtuple("Outputs", ["index", "ground", "every"])
+Outputs = namedtuple("Outputs", ["index", "ground", "every", "drift_index", "drift_height", "collapse_drift"],
+                     defaults=(np.zeros((0, 2), dtype=np.int64), np.zeros(0), math.inf))
 Outputs.__doc__ = """What a kernel records: the free index of each output coordinate (−1: fixed), 1
-where its absolute acceleration includes a_g (the x ones), and the step between records."""
+where its absolute acceleration includes a_g (the x ones), and the step between records. Then when a
+run has collapsed (`seisframe.solvers._record.passed_collapse`): the free x index of the upper and
+lower node of each drift pair (pairs, 2; −1: a support), the pair's height (m), and the drift ratio
+beyond which the run stops at the record that passes it (inf: never)."""
 
 
 def _band(matrix, bandwidth):
@@ -175,14 +181,21 @@ def _hold_hinges(system, state):
     add_hinge_force(system, state, committed, trial, system.load)
 
 
-def make_outputs(model, nodes, every=1, direction="x", slopes=False) -> Outputs:
+def make_outputs(model, nodes, every=1, direction="x", slopes=False, drifts=(), collapse_drift=math.inf) -> Outputs:
     """The output coordinates of the named mesh nodes, x then y for each; the absolute acceleration
     adds a_g to the component along the ground motion's `direction`. With `slopes`, then the slope
-    coordinates d_A, d_B of every element (`Model.element_slope_index`), which the ground does not move."""
+    coordinates d_A, d_B of every element (`Model.element_slope_index`), which the ground does not move.
+    With `drifts` ((upper, lower) node names) and a finite `collapse_drift` (1), a run stops at the first
+    record where the absolute drift ratio of a pair passes it."""
     rows = [model.node_names.index(n) for n in nodes]
     index = model.node_index[rows].reshape(-1).astype(np.int64)
     ground = np.tile([0.0, 1.0] if direction == "y" else [1.0, 0.0], len(rows))
     if slopes:
         index = np.concatenate([index, model.element_slope_index.reshape(-1)])
         ground = np.concatenate([ground, np.zeros(model.element_slope_index.size)])
-    return Outputs(index=np.ascontiguousarray(index), ground=ground, every=int(every))
+    drift_index = np.array([[model.node_index[model.node_names.index(n)][0] for n in pair] for pair in drifts],
+                           dtype=np.int64).reshape(-1, 2)
+    height = dict(zip(model.node_names, model.node_position[:, 1]))
+    drift_height = np.array([height[upper] - height[lower] for upper, lower in drifts], dtype=float)
+    return Outputs(index=np.ascontiguousarray(index), ground=ground, every=int(every), drift_index=drift_index,
+                   drift_height=drift_height, collapse_drift=float(collapse_drift))
