@@ -71,7 +71,7 @@ def _one_at_a_time(integrator, grounds, dt, v0=V0):
             codes.append(central_difference_run(SYSTEM, OUTPUTS, ground, dt, U0, v0, *rows))
         else:
             alpha = 0.0 if integrator == "newmark" else HHT
-            codes.append(implicit_run(SYSTEM, OUTPUTS, ground, dt, alpha, U0, v0, 1e-8, 25, *rows, np.zeros(2)))
+            codes.append(implicit_run(SYSTEM, OUTPUTS, ground, dt, alpha, U0, v0, 1e-8, 25, 4, *rows, np.zeros(2)))
     return out, [STATUS[c] for c in codes]
 
 

@@ -90,7 +90,7 @@ def run_kernel(kernel, system, outputs, ground, dt, u0, v0, *args):
     react = np.full((records, len(system.reaction_load)), np.nan)
     if kernel is implicit_run:
         alpha, tol, iters = args
-        code = implicit_run(system, outputs, ground, dt, alpha, u0, v0, tol, iters, disp, vel, acc, react,
+        code = implicit_run(system, outputs, ground, dt, alpha, u0, v0, tol, iters, 4, disp, vel, acc, react,
                             np.zeros(2))
     else:
         code = central_difference_run(system, outputs, ground, dt, u0, v0, disp, vel, acc, react)

@@ -455,16 +455,17 @@ def test_a_step_whose_newton_fails_is_cut_before_the_run_fails():
     """The yielding column (`ancf`, tolerance 1e-10) has a step that takes 5 Newton updates: allowed 5
     iterations (4 updates), that step fails and converges once cut into sub-steps (each then takes at
     most 4 updates), and the run stays within 1e-3 of the peaks of the uncut one (measured 1.6e-4:
-    it is integrated more finely there). With 1 iteration no step can converge (Newton needs an
-    update and a check), nor its cuts: the run fails, saying why, its records NaN from there."""
+    it is integrated more finely there); allowed no cut (`step_cuts = 0`), that step fails the run.
+    With 1 iteration no step can converge (Newton needs an update and a check), nor its cuts: the run
+    fails, saying why and down to which step, its records NaN from there."""
     m, full = _sdof("ancf")
     assert full["status"][0] == "ok" and full["newton_iterations"][0] == 5
     ag, dt = _el_centro()
     outputs = make_outputs(m, ["B"])
 
-    def run(iterations):
+    def run(iterations, cuts=4):
         return run_many(m, "ancf", "newmark", outputs, ag[None, :], dt, np.zeros(m.n_coordinates),
-                        quantities=("displacement",), tolerance=1e-10, max_iterations=iterations)
+                        quantities=("displacement",), tolerance=1e-10, max_iterations=iterations, step_cuts=cuts)
 
     cut = run(5)
     assert cut["status"][0] == "ok" and cut["newton_iterations"][0] <= 4
@@ -475,8 +476,12 @@ def test_a_step_whose_newton_fails_is_cut_before_the_run_fails():
         assert off <= 1e-3 * np.abs(reference).max()
         differs |= off > 0
     assert differs  # the cut step was integrated in sub-steps
-    failed = run(1)
-    assert failed["status"][0] == "failed" and failed["stop_reason"][0].startswith("Newton did not converge")
+    uncut = run(5, cuts=0)
+    assert uncut["status"][0] == "failed" and "cut to dt/1 " in uncut["stop_reason"][0]
+    failed = run(1, cuts=3)
+    assert failed["status"][0] == "failed"
+    assert failed["stop_reason"][0] == ("Newton did not converge in 1 iterations, with the step cut to dt/8 "
+                                        "(or a singular matrix)")
     assert np.isnan(failed["hinge_moment"][0, 1:]).all() and failed["hinge_moment"][0, 0] == 0.0
 
 

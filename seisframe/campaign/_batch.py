@@ -113,7 +113,8 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
                             a.collapse.drift if a.collapse is not None else math.inf)
     result = run_many(task.model, a.formulation, a.integrator, outputs, task.ground, task.dt, task.initial,
                       alpha=task.alpha, beta=task.beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
-                      max_iterations=a.max_iterations, modes=a.modes, quantities=raw, workers=workers,
+                      max_iterations=a.max_iterations, step_cuts=a.step_cuts, modes=a.modes, quantities=raw,
+                      workers=workers,
                       direction=task.direction, damping_stiffness=task.damping_stiffness)
     status = np.asarray(result["status"]).astype(str)
     stop_reason = np.asarray(result["stop_reason"]).astype(str)

@@ -285,6 +285,8 @@ def _variant_digest(cv) -> str:
     tables["analysis"].pop("force", None)
     for key in PUSHOVER_KEYS:  # a dynamic run does not depend on them (and its key stays what it was)
         tables["analysis"].pop(key, None)
+    if tables["analysis"].get("step_cuts") == 4:  # the default: the keys of runs stored before it existed
+        tables["analysis"].pop("step_cuts")
     return _digest(json.dumps(tables, sort_keys=True))
 
 

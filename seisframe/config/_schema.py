@@ -305,6 +305,7 @@ class AnalysisSpec(_Table):
     force: bool = False
     tolerance: float = Field(default=1e-8, gt=0, lt=1)
     max_iterations: int = Field(default=25, ge=1)
+    step_cuts: int = Field(default=4, ge=0, le=20)  # a failed Newton step is done again in up to 2^step_cuts
     load_steps: int = Field(default=10, ge=1)
     collapse: CollapseSpec | None = None
     control: str | None = None  # pushover: the node whose x displacement is controlled

@@ -10,7 +10,7 @@ from .._errors import SeisframeError
 from ..vocabulary import COLLAPSED, DIVERGED, FAILED, OK
 from ._batch import central_difference_batch, explicit_factor, implicit_batch, implicit_factor
 from ._explicit import central_difference_hinged_run, central_difference_run
-from ._implicit import implicit_hinged_run, implicit_run
+from ._implicit import FAILED as FAILED_CODE, MAX_CUTS, implicit_hinged_run, implicit_run
 from ._modal import natural_modes, tangent_stiffness
 from ._modal_superposition import modal_operators, modal_run
 from ._record import support_forces
@@ -180,8 +180,8 @@ def _empty_records(n_runs, n_records, outputs, n_reaction, quantities):
 
 
 def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0.0, beta=0.0, hht_alpha=-0.05,
-             tolerance=1e-8, max_iterations=25, modes=6, quantities=("displacement", "acceleration"),
-             workers=None, direction="x", damping_stiffness="bending"):
+             tolerance=1e-8, max_iterations=25, step_cuts=MAX_CUTS, modes=6,
+             quantities=("displacement", "acceleration"), workers=None, direction="x", damping_stiffness="bending"):
     """Run one frame under many ground-acceleration histories, spread over threads.
 
     `linear` runs by Newmark, HHT or central difference share one factor of the effective matrix and
@@ -207,6 +207,12 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         Rayleigh coefficients of ``C = αM + βK_c``.
     hht_alpha : float
         α of HHT (integrator "hht").
+    tolerance, max_iterations : float, int
+        Newton (`ancf`, plastic hinges): the residual accepted relative to the force level, the
+        iterations a step may take before it is cut.
+    step_cuts : int
+        A step whose Newton fails is done again as 2, 4, ... 2^step_cuts sub-steps before the run is
+        marked failed (its stop reason then names the floor, dt/2^step_cuts).
     modes : int
         Modes kept by modal superposition.
     quantities : sequence of str
@@ -250,7 +256,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         codes = _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers)
     else:
         codes = _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt, u0, v0,
-                                (alpha, beta, damping_stiffness), hht_alpha, tolerance, max_iterations, modes,
+                                (alpha, beta, damping_stiffness), hht_alpha, tolerance, (max_iterations, step_cuts), modes,
                                 out + (hinges if model.n_hinges else ()),
                                 workers, newton)
     names = ("displacement", "velocity", "acceleration", "reaction")
@@ -259,8 +265,12 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
         result["hinge_rotation"], result["hinge_moment"] = hinges[:2]
         result["dissipated_energy"] = hinges[2][:, 0]
     result["status"] = np.array([STATUS[c] for c in codes])
-    result["stop_reason"] = np.array([STOP_REASONS[c] for c in codes])
     uses_newton = (formulation == "ancf" or model.n_hinges) and integrator in ("newmark", "hht")
+    reasons = list(STOP_REASONS)
+    if uses_newton:
+        reasons[FAILED_CODE] = (f"Newton did not converge in {max_iterations} iterations, with the step cut to "
+                                f"dt/{2 ** step_cuts} (or a singular matrix)")
+    result["stop_reason"] = np.array([reasons[c] for c in codes])
     result["newton_iterations"] = newton[:, 0].astype(np.int64)
     result["newton_residual"] = newton[:, 1] if uses_newton else np.full(n_runs, np.nan)
     strained = formulation == "ancf" and integrator in ("newmark", "hht")
@@ -325,11 +335,12 @@ def _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out
 
 
 def _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt, u0, v0, rayleigh, hht_alpha,
-                    tolerance, max_iterations, modes, out, workers, newton):
+                    tolerance, newton_limits, modes, out, workers, newton):
     """Each run by its one-run kernel (`ancf`, modal superposition), the runs spread over threads;
-    `newton` (runs, 2) receives each implicit run's Newton record; `rayleigh` is (α, β, K_c's name)."""
+    `newton` (runs, 2) receives each implicit run's Newton record; `rayleigh` is (α, β, K_c's name),
+    `newton_limits` (max_iterations, step_cuts)."""
     n_runs = ground.shape[0]
-    run = _kernel(model, system, integrator, dt, u0, v0, rayleigh, hht_alpha, tolerance, max_iterations,
+    run = _kernel(model, system, integrator, dt, u0, v0, rayleigh, hht_alpha, tolerance, *newton_limits,
                   modes, formulation)
     codes = np.zeros(n_runs, dtype=np.int64)
 
@@ -345,19 +356,20 @@ def _run_one_by_one(model, system, formulation, integrator, outputs, ground, dt,
     return codes
 
 
-def _kernel(model, system, integrator, dt, u0, v0, rayleigh, hht_alpha, tolerance, max_iterations, modes,
+def _kernel(model, system, integrator, dt, u0, v0, rayleigh, hht_alpha, tolerance, max_iterations, step_cuts, modes,
             formulation):
     """The one-run kernel of an integrator, its constants bound."""
     if integrator in ("newmark", "hht"):
         a = 0.0 if integrator == "newmark" else hht_alpha
         if model.n_hinges:
             def run(system, outputs, ground, newton, *out):
-                return implicit_hinged_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations, *out[:4],
-                                           newton, *out[4:])
+                return implicit_hinged_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations,
+                                           step_cuts, *out[:4], newton, *out[4:])
             return run
 
         def run(system, outputs, ground, newton, *out):
-            return implicit_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations, *out, newton)
+            return implicit_run(system, outputs, ground, dt, a, u0, v0, tolerance, max_iterations, step_cuts, *out,
+                                newton)
         return run
     if integrator == "central-difference":
         kernel = central_difference_hinged_run if model.n_hinges else central_difference_run

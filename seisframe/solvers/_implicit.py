@@ -11,8 +11,8 @@ Plastic hinges (`seisframe.solvers._hinge_forces`) add their force to f(u) and t
 Newton matrix, in every formulation: each iteration takes the hinges' trial states from the committed
 ones, a converged step commits them. A frame with hinges is solved by full Newton even when `linear`
 or `pdelta` (its matrix is refactored each iteration), an update that does not lower the residual
-halved (`MAX_BACKTRACKS`). A step whose Newton fails is cut: done again
-as 2, 4, ... 2^`MAX_CUTS` sub-steps (the ground acceleration linear in between), the hinges back at
+halved (`MAX_BACKTRACKS`). A step whose Newton fails (with hinges or in `ancf`) is cut: done again
+as 2, 4, ... 2^``step_cuts`` sub-steps (the ground acceleration linear in between), the hinges back at
 their state of the step's start; only if the finest cut fails too is the run marked failed.
 """
 import math
@@ -36,7 +36,8 @@ drift ratio passed the outputs' collapse drift (`seisframe.solvers._record.passe
 run stopped there."""
 
 MAX_CUTS = 4
-"""A step of a frame with plastic hinges whose Newton fails is retried as 2, 4, ... 2^MAX_CUTS sub-steps."""
+"""The default of ``step_cuts``: a step whose Newton fails is retried as 2, 4, ... 2^step_cuts sub-steps
+(``[analysis] step_cuts``)."""
 
 MAX_BACKTRACKS = 6
 """With plastic hinges, a Newton update that does not lower the residual is halved, up to this many
@@ -211,7 +212,7 @@ def _advance_settling(system, u, v, a, force, u1, v1, a1, load, old, residual, d
                       alpha, tolerance, max_iterations, committed, trial, met, newton):
     """`_advance`, and once more from the step's start if its Newton failed on a hinge that lost its
     strength within the step (`settle_failures`: the moment's jump no iteration can straddle). Used on
-    the finest cut only, so that the loss is placed within 2^-`MAX_CUTS` of a step of where the law
+    the finest cut only, so that the loss is placed within 2^-``step_cuts`` of a step of where the law
     meets it, and an iterate that strays past a limit on a coarser step does not fail a hinge."""
     met[:] = 0.0
     code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
@@ -225,14 +226,14 @@ def _advance_settling(system, u, v, a, force, u1, v1, a1, load, old, residual, d
 
 @jit
 def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt, alpha,
-         tolerance, max_iterations, committed, trial, met, newton, energy):
-    """The step from (u, v, a) as 2, 4, ... 2^`MAX_CUTS` sub-steps (ground acceleration linear from g0
+         tolerance, max_iterations, step_cuts, committed, trial, met, newton, energy):
+    """The step from (u, v, a) as 2, 4, ... 2^`step_cuts` sub-steps (ground acceleration linear from g0
     to g1), each committing the hinges and adding their work to ``energy[0]``; the first cut that
     converges leaves its end state in (u1, v1, a1) and f(u1) in ``force``. FAILED (hinges and
     ``energy`` as at the step's start) if the finest fails too, NON_FINITE on a non-finite state."""
     start = committed.copy()
     ut, vt, at, ft = np.empty_like(u), np.empty_like(u), np.empty_like(u), np.empty_like(u)
-    for cut in range(1, MAX_CUTS + 1):
+    for cut in range(1, step_cuts + 1):
         parts = 2 ** cut
         committed[:, :] = start
         ut[:] = u
@@ -243,7 +244,7 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
         code = OK
         for j in range(parts):
             h0, h1 = g0 + (g1 - g0) * j / parts, g0 + (g1 - g0) * (j + 1) / parts
-            if cut < MAX_CUTS:
+            if cut < step_cuts:
                 code = _advance(system, ut, vt, at, ft, u1, v1, a1, load, old, residual, delta, work, jacobian, h0,
                                 h1, dt / parts, alpha, tolerance, max_iterations, committed, trial, met, newton)
             else:  # the finest cut: a hinge that lost its strength within a sub-step loses it at its start
@@ -268,14 +269,14 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
 
 
 @jit
-def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations,
+def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations, step_cuts,
                         displacement, velocity, acceleration, reaction, newton, hinge_rotation, hinge_moment, energy):
     """One dynamic run by HHT-α (α = 0: Newmark average acceleration), with the plastic hinges' records.
 
     Parameters
     ----------
-    system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations, displacement,
-    velocity, acceleration, reaction, newton
+    system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations, step_cuts,
+    displacement, velocity, acceleration, reaction, newton
         As `implicit_run`.
     hinge_rotation, hinge_moment : ndarray (n_records, n_hinges)
         Filled with each hinge's plastic rotation ``θ − M/K_e`` (rad) and moment (N m); zero width:
@@ -322,9 +323,9 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
         if code == OK and hinged:
             energy[0] += hinge_energy_step(committed, trial)
             commit_hinges(trial, committed)
-        elif code == FAILED and hinged:
+        elif code == FAILED and iterate:
             code = _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                        alpha, tolerance, max_iterations, committed, trial, met, newton, energy)
+                        alpha, tolerance, max_iterations, step_cuts, committed, trial, met, newton, energy)
         lost_at = step // outputs.every + (step % outputs.every > 0)
         if code == NON_FINITE:
             _lost(lost_at, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
@@ -360,7 +361,7 @@ def _lost(k, displacement, velocity, acceleration, reaction, hinge_rotation, hin
 
 
 @jit
-def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations,
+def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations, step_cuts,
                  displacement, velocity, acceleration, reaction, newton):
     """One dynamic run by HHT-α (α = 0: Newmark average acceleration).
 
@@ -381,8 +382,11 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
     tolerance : float
         Newton stops when the residual is below tolerance times the force level.
     max_iterations : int
-        Newton iterations a step may take before the run is marked failed (a frame with plastic
-        hinges first cuts the step: `MAX_CUTS`).
+        Newton iterations a step may take before it is cut.
+    step_cuts : int
+        A step whose Newton has not converged in `max_iterations` is done again as 2, 4, ...
+        2^step_cuts sub-steps (the ground acceleration linear in between, the hinges back at their
+        state of the step's start); only if the finest fails too is the run marked failed.
     displacement, velocity, acceleration : ndarray (n_records, n_outputs)
         Filled with relative displacement, relative velocity and absolute acceleration.
     reaction : ndarray (n_records, n_reaction_rows)
@@ -402,4 +406,4 @@ def implicit_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolera
     """
     none = np.empty((displacement.shape[0], 0))
     return implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations,
-                               displacement, velocity, acceleration, reaction, newton, none, none, np.zeros(1))
+                               step_cuts, displacement, velocity, acceleration, reaction, newton, none, none, np.zeros(1))

@@ -104,7 +104,7 @@ class _Search:
             result = run_many(state.model, formulation, "newmark", make_outputs(state.model, self.nodes),
                               np.asarray(todo)[:, None] * self.ground, self.dt, state.initial,
                               alpha=self.scene.alpha, beta=self.scene.beta, tolerance=a.tolerance,
-                              max_iterations=a.max_iterations, quantities=("displacement",), workers=2,
+                              max_iterations=a.max_iterations, step_cuts=a.step_cuts, quantities=("displacement",), workers=2,
                               damping_stiffness=damping_stiffness(self.scene.campaign))
             for m, u, status in zip(todo, result["displacement"], result["status"]):
                 peak = np.abs(self._histories(u)).max(axis=0)

@@ -144,7 +144,8 @@ def _runner(scene, formulation, integrator, refinement, dt, modes=0, workers=1, 
     def run(ground):
         return run_many(state.model, formulation, integrator, outputs, ground, dt, state.initial,
                         alpha=scene.alpha, beta=scene.beta, hht_alpha=a.hht_alpha, tolerance=a.tolerance,
-                        max_iterations=a.max_iterations, modes=modes or a.modes, quantities=QUANTITIES,
+                        max_iterations=a.max_iterations, step_cuts=a.step_cuts, modes=modes or a.modes,
+                        quantities=QUANTITIES,
                         workers=workers, damping_stiffness=damping_stiffness(scene.campaign))
     return run
 
