@@ -541,6 +541,31 @@ def test_deteriorating_imk_column_under_el_centro_against_opensees():
     assert out["dissipated_energy"][0] == pytest.approx(energy, rel=1e-4)
 
 
+@pytest.mark.parametrize("factor", [2.0, 3.0])
+def test_newton_on_an_imk_hinge_takes_the_slope_of_its_branch(factor):
+    """The IMK column with slow deterioration (Λ = 600) under El Centro x 2 and x 3 (θ_u = 0.06): with
+    IMKBilin's secant from the committed state as its matrix, Newton converged linearly where a step
+    left the unloading line for the backbone (ratio ~0.4): at x 2 it stalled at its rounding floor,
+    2.5e-3 off OpenSees, and at x 3 it ran out of iterations and the run failed. On the slope of the
+    branch (`seisframe.hinges.hinge_newton_tangent`) it takes at most 4 updates a step and both runs
+    are OpenSeesPy's to 1e-4 of the peak (measured 3.5e-6, 2.1e-6)."""
+    ag, dt = _el_centro()
+    ag = factor * ag
+    imk = HingeLawSpec(law="imk", yield_moment=8.0e4, stiffness=1.0e8, theta_p=0.01, theta_pc=0.1, theta_u=0.06,
+                       capping=1.1, residual=0.3, deterioration=[600.0, 600.0, 1200.0])
+    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"}, {"p": imk},
+                 masses={"B": TOP_MASS}, elements=2, section=COLUMN)
+    frame = {"nodes": {"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, "supports": {"A": "fixed"}, "masses": {"B": TOP_MASS},
+             "members": [dict(COLUMN, elements=2, hinges={"start": ("IMKBilin", *imk.hinge_law().imk_arguments())},
+                              **{"from": "A", "to": "B"})]}
+    x, _, moment = opensees_hinges.transient(frame, ag, dt, "B")
+    out = run_many(m, "linear", "newmark", make_outputs(m, ["B"]), ag[None, :], dt, np.zeros(m.n_coordinates),
+                   quantities=("displacement",), tolerance=1e-10)
+    assert out["status"][0] == "ok" and out["newton_iterations"][0] <= 4
+    assert np.abs(out["displacement"][0, :, 0] - x).max() <= 1e-4 * np.abs(x).max()
+    assert np.abs(out["hinge_moment"][0, :, 0] - moment[:, 0]).max() <= 1e-4 * np.abs(moment).max()
+
+
 def test_an_imk_hinge_that_loses_its_strength_leaves_a_mechanism_that_moves_freely():
     """The deteriorating column at El Centro x 3: its hinge spends its energy at 2.61 s and IMKBilin sets
     its moment to 0 within that step, a jump no Newton iteration can straddle (before, the run failed

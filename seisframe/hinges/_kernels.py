@@ -49,7 +49,7 @@ from .._jit import jit
 __all__ = [
     "ELASTIC_PLASTIC", "BILINEAR", "IMK", "PARAMETERS", "STATE", "THETA", "MOMENT", "TANGENT", "IMK_PARAMETERS",
     "IMK_STATE", "elastic_plastic_trial", "bilinear_trial", "imk_trial", "hinge_start", "hinge_trial", "commit",
-    "hinge_history", "imk_failure_met", "imk_apply_failure", "hinge_failure_met", "hinge_apply_failure",
+    "hinge_history", "hinge_newton_tangent", "imk_failure_met", "imk_apply_failure", "hinge_failure_met", "hinge_apply_failure",
 ]
 
 ELASTIC_PLASTIC, BILINEAR, IMK = 0, 1, 2
@@ -74,13 +74,15 @@ IMK_STATE = (
 """The ``imk`` state: IMKBilin's committed variables (its names; ``Ui`` is ``U``)."""
 
 PARAMETERS = len(IMK_PARAMETERS)
-STATE = len(IMK_STATE)
+STATE = len(IMK_STATE) + 1
+"""The state's length: IMKBilin's variables, then the slope of the branch an ``imk`` trial is on
+(`hinge_newton_tangent`)."""
 
 _DBL_EPSILON = 2.220446049250313e-16
 _TANGENT_FLOOR = 1e-6  # IMKBilin's tangent where its secant is 0
 
 (_POS_UY, _POS_FY, _POS_UCAP, _POS_FCAP, _POS_FRES, _POS_KP, _POS_KPC, _NEG_UY, _NEG_FY, _NEG_UCAP, _NEG_FCAP,
- _NEG_FRES, _NEG_KP, _NEG_KPC, _KUNLOAD, _ENG_ACML, _ENG_DSPT, _FAILURE, _ON_BACKBONE) = range(3, STATE)
+ _NEG_FRES, _NEG_KP, _NEG_KPC, _KUNLOAD, _ENG_ACML, _ENG_DSPT, _FAILURE, _ON_BACKBONE, _BRANCH) = range(3, STATE)
 
 
 @jit
@@ -222,6 +224,7 @@ def _imk_start(p, state):
     state[_NEG_KPC] = -(neg_fcap0 / p[8])
     state[TANGENT] = ke
     state[_KUNLOAD] = ke
+    state[_BRANCH] = ke
 
 
 @jit
@@ -262,25 +265,32 @@ def _imk_update_backbone(p, s, positive, beta_s, beta_c, ui_1, fi_1):
 
 @jit
 def _imk_on_backbone(s, positive, ui, fi):
-    """The moment capped by the backbone of the side the step heads to: (moment, on the backbone)."""
+    """The moment capped by the backbone of the side the step heads to: (moment, on the backbone);
+    ``s[_BRANCH]`` gets the backbone's slope there when it caps the moment (0 on the residual)."""
     failure = s[_FAILURE]
     if positive:
         k_backbone = s[_POS_KP] if ui < s[_POS_UCAP] else s[_POS_KPC]
         fi_backbone = s[_POS_FCAP] + (ui - s[_POS_UCAP]) * k_backbone
         if fi_backbone < s[_POS_FRES] or failure == 4:
             fi_backbone = s[_POS_FRES]
+            k_backbone = 0.0
         if failure == 3:
             fi_backbone = 0.0
+            k_backbone = 0.0
         if fi > fi_backbone:
+            s[_BRANCH] = k_backbone
             return fi_backbone, True
     else:
         k_backbone = s[_NEG_KP] if s[_NEG_UCAP] < ui else s[_NEG_KPC]
         fi_backbone = s[_NEG_FCAP] + (ui - s[_NEG_UCAP]) * k_backbone
         if fi_backbone > s[_NEG_FRES] or failure == 3:
             fi_backbone = s[_NEG_FRES]
+            k_backbone = 0.0
         if failure == 4:
             fi_backbone = 0.0
+            k_backbone = 0.0
         if fi < fi_backbone:
+            s[_BRANCH] = k_backbone
             return fi_backbone, True
     return fi, s[_ON_BACKBONE] != 0.0
 
@@ -321,6 +331,7 @@ def _imk_step(p, s, ui_1, fi_1, ui, du):
             s[_KUNLOAD] = 0.5 * ke
     s[_ON_BACKBONE] = 1.0 if on_backbone else 0.0
     fi = fi_1 + s[_KUNLOAD] * du
+    s[_BRANCH] = s[_KUNLOAD]  # the unloading line, unless the backbone caps it
     if not on_backbone and fi_1 * fi <= 0.0 and s[_FAILURE] > 0:  # a new excursion
         ei = max(0.0, s[_ENG_ACML] - s[_ENG_DSPT])
         beta_s = _power(_divide(ei, p[13] * fy0 - s[_ENG_ACML]), p[16])
@@ -357,6 +368,8 @@ def _imk_failure(p, s, ui, du, fi, on_backbone, energy_exhausted):
     elif fail_dn or fail_rn:
         fi = 0.0
         failure = 5.0 if failure == 3 else 4.0
+    if failure >= 3 and fi == 0.0:
+        s[_BRANCH] = 0.0
     elif failure < 2 and residual:
         failure = 2.0
     elif failure == 0 and on_backbone:
@@ -390,6 +403,7 @@ def imk_trial(parameters, committed, rotation, trial):
     trial[THETA] = rotation
     if trial[_FAILURE] == 5:
         trial[MOMENT] = 0.0
+        trial[_BRANCH] = 0.0
     elif du != 0:
         fi = _imk_step(parameters, trial, ui_1, fi_1, rotation, du)
         trial[MOMENT] = fi
@@ -442,9 +456,13 @@ def imk_failure_met(committed, trial):
 
 @jit
 def imk_apply_failure(committed, failure):
-    """Give the committed state the failure state `failure` (`imk_failure_met`) so that the step, done
-    again from its start, is taken on the law as it is after the loss, continuous through the step."""
+    """Give the committed state the failure state `failure` (`imk_failure_met`) and no moment, as
+    IMKBilin commits the step that fails, so that the step, done again from its start, is taken on the
+    law as it is after the loss, continuous through the step (the side lost gives 0, the other side
+    unloads from 0)."""
     committed[_FAILURE] = failure
+    committed[MOMENT] = 0.0  # as IMKBilin commits the step that fails: Fi = 0 at the rotation reached
+    committed[_BRANCH] = 0.0
     if failure == 5:
         committed[TANGENT] = _TANGENT_FLOOR
 
@@ -463,6 +481,24 @@ def hinge_apply_failure(law, committed, failure):
     """Carry a loss of strength met by a trial (`hinge_failure_met`, not 0) into the committed state."""
     if law == IMK:
         imk_apply_failure(committed, failure)
+
+
+@jit
+def hinge_newton_tangent(law, trial):
+    """The tangent a Newton iteration should use at a trial state, N m/rad: the law's own tangent,
+    but for ``imk`` the slope of the branch the trial is on (unloading line, backbone, residual, or
+    the `_TANGENT_FLOOR` where that is 0), instead of IMKBilin's secant from the committed state.
+
+    The ``imk`` moment is piecewise linear in the rotation for a given committed state and direction
+    of the step, so Newton on the branch slope lands on the branch's root at once; on the secant it
+    only converges linearly (ratio ~0.4 where a step leaves the unloading line for the backbone) and
+    can spend its iterations there. Only the matrix changes, not the residual: the converged step is
+    the same to the tolerance.
+    """
+    if law == IMK:
+        slope = trial[_BRANCH]
+        return _TANGENT_FLOOR if slope == 0.0 else slope
+    return trial[TANGENT]
 
 
 @jit

@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from ..hinges._kernels import (MOMENT, STATE, TANGENT, THETA, commit, hinge_apply_failure,  # noqa: F401
-                               hinge_failure_met, hinge_start, hinge_trial)
+                               hinge_failure_met, hinge_newton_tangent, hinge_start, hinge_trial)
 from .._jit import jit
 
 __all__ = ["hinge_slopes", "hinge_rotation", "rotation_gradient", "rotation_hessian", "hinge_states",
@@ -131,7 +131,7 @@ def _hinge_block(system, u, trial, h, g, block):
     """``k_t g gᵀ + M ∂²θ/∂q²`` of hinge h at its trial state into block (4, 4), N m."""
     rotation_gradient(u, system.hinge_index, system.hinge_linear, h, g)
     rotation_hessian(u, system.hinge_index, system.hinge_linear, h, block)
-    moment, tangent = trial[h, MOMENT], trial[h, TANGENT]
+    moment, tangent = trial[h, MOMENT], hinge_newton_tangent(system.hinge_law[h], trial[h])
     for r in range(4):
         for c in range(4):
             block[r, c] = tangent * g[r] * g[c] + moment * block[r, c]
