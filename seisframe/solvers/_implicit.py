@@ -10,7 +10,8 @@ HHT-α (Hilber, Hughes, Taylor 1977), α in [−1/3, 0], ``γ = 1/2 − α``, ``
 Plastic hinges (`seisframe.solvers._hinge_forces`) add their force to f(u) and their tangent to the
 Newton matrix, in every formulation: each iteration takes the hinges' trial states from the committed
 ones, a converged step commits them. A frame with hinges is solved by full Newton even when `linear`
-or `pdelta` (its matrix is refactored each iteration), an update that does not lower the residual
+or `pdelta` (its matrix refactored only when a hinge's tangent has changed since the last factor:
+`_factored_for`), an update that does not lower the residual
 halved (`MAX_BACKTRACKS`). A step whose Newton fails (with hinges or in `ancf`) is cut: done again
 as 2, 4, ... 2^``step_cuts`` sub-steps (the ground acceleration linear in between), the hinges back at
 their state of the step's start; only if the finest cut fails too is the run marked failed.
@@ -21,7 +22,8 @@ import numpy as np
 
 from ._forces import add_axial_tangent_band, internal_force, largest_chord_strain
 from ._hinge_forces import (MOMENT, THETA, add_hinge_force, add_hinge_tangent_band, commit_hinges,
-                            hinge_energy_step, hinge_states, note_failures, settle_failures, start_hinges)
+                            hinge_energy_step, hinge_newton_tangent, hinge_states, note_failures, settle_failures,
+                            start_hinges)
 from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
 from ._record import divergence_code, effective_load, is_diverged, mark_lost, passed_collapse, record_state
 from .._jit import jit
@@ -101,6 +103,30 @@ def _jacobian(system, u, c_mass, c_damping, c_stiffness, out, trial):
 
 
 @jit
+def _factored_for(system, trial, dt, factored):
+    """True when ``jacobian`` already holds the factor this iteration needs: a frame whose matrix
+    depends on u only through its hinges' tangents (`linear`, `pdelta`: θ linear in q, so a hinge adds
+    k_t g gᵀ with g constant), factored at this step dt with every hinge's Newton tangent equal to its
+    trial's now (`_note_factor`). Bilinear and IMK laws are piecewise linear: their tangents stay
+    equal, bit for bit, while no hinge changes branch, so the factor is the one Newton would compute
+    again and the run is unchanged, only faster."""
+    if system.nonlinear or factored[0] != dt:
+        return False
+    for h in range(system.hinge_law.shape[0]):
+        if hinge_newton_tangent(system.hinge_law[h], trial[h]) != factored[h + 1]:
+            return False
+    return True
+
+
+@jit
+def _note_factor(system, trial, dt, factored):
+    """Remember the step and the hinges' Newton tangents of the factor just computed (`_factored_for`)."""
+    factored[0] = dt
+    for h in range(system.hinge_law.shape[0]):
+        factored[h + 1] = hinge_newton_tangent(system.hinge_law[h], trial[h])
+
+
+@jit
 def newton_done(size, previous, tolerance, scale, rounding):
     """Newton has converged: the residual is below tolerance x force level, or it has stalled (no
     longer halves) at its rounding floor: below √tolerance x force level, or below ``rounding``, the
@@ -134,7 +160,7 @@ def record_hinges(system, committed, k, rotation, moment):
 
 @jit
 def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt, alpha,
-             tolerance, max_iterations, committed, trial, met, newton):
+             tolerance, max_iterations, committed, trial, met, factored, newton):
     """One HHT-α step from (u, v, a), ``force`` = f(u), under the ground acceleration g0 → g1 (m/s^2).
 
     On OK, (u1, v1, a1) is the new state, the hinges' trial states are its own and ``force`` is f(u1)
@@ -192,8 +218,11 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
                 continue
             backtracks = 0
             previous = size
-            if not _jacobian(system, u1, c0, (1 + alpha) * c1, 1 + alpha, jacobian, trial):
-                return FAILED
+            if not _factored_for(system, trial, dt, factored):
+                if not _jacobian(system, u1, c0, (1 + alpha) * c1, 1 + alpha, jacobian, trial):
+                    factored[0] = np.nan  # the factor is spoiled
+                    return FAILED
+                _note_factor(system, trial, dt, factored)
         band_ldlt_solve(jacobian, residual, delta)
         for i in range(n):
             u1[i] -= delta[i]
@@ -209,24 +238,24 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
 
 @jit
 def _advance_settling(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                      alpha, tolerance, max_iterations, committed, trial, met, newton):
+                      alpha, tolerance, max_iterations, committed, trial, met, factored, newton):
     """`_advance`, and once more from the step's start if its Newton failed on a hinge that lost its
     strength within the step (`settle_failures`: the moment's jump no iteration can straddle). Used on
     the finest cut only, so that the loss is placed within 2^-``step_cuts`` of a step of where the law
     meets it, and an iterate that strays past a limit on a coarser step does not fail a hinge."""
     met[:] = 0.0
     code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                    alpha, tolerance, max_iterations, committed, trial, met, newton)
+                    alpha, tolerance, max_iterations, committed, trial, met, factored, newton)
     if code == FAILED and settle_failures(system, committed, met):
         _hinged_force(system, u, committed, trial, force)  # f(u) on the laws after the event
         code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                        alpha, tolerance, max_iterations, committed, trial, met, newton)
+                        alpha, tolerance, max_iterations, committed, trial, met, factored, newton)
     return code
 
 
 @jit
 def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt, alpha,
-         tolerance, max_iterations, step_cuts, committed, trial, met, newton, energy):
+         tolerance, max_iterations, step_cuts, committed, trial, met, factored, newton, energy):
     """The step from (u, v, a) as 2, 4, ... 2^`step_cuts` sub-steps (ground acceleration linear from g0
     to g1), each committing the hinges and adding their work to ``energy[0]``; the first cut that
     converges leaves its end state in (u1, v1, a1) and f(u1) in ``force``. FAILED (hinges and
@@ -246,11 +275,12 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
             h0, h1 = g0 + (g1 - g0) * j / parts, g0 + (g1 - g0) * (j + 1) / parts
             if cut < step_cuts:
                 code = _advance(system, ut, vt, at, ft, u1, v1, a1, load, old, residual, delta, work, jacobian, h0,
-                                h1, dt / parts, alpha, tolerance, max_iterations, committed, trial, met, newton)
+                                h1, dt / parts, alpha, tolerance, max_iterations, committed, trial, met, factored,
+                                newton)
             else:  # the finest cut: a hinge that lost its strength within a sub-step loses it at its start
                 code = _advance_settling(system, ut, vt, at, ft, u1, v1, a1, load, old, residual, delta, work,
                                          jacobian, h0, h1, dt / parts, alpha, tolerance, max_iterations, committed,
-                                         trial, met, newton)
+                                         trial, met, factored, newton)
             if code != OK:
                 break
             work_done += hinge_energy_step(committed, trial)
@@ -299,6 +329,7 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
     u, v, a = u0.copy(), v0.copy(), np.empty(n)
     committed, trial = hinge_states(system.hinge_law.shape[0])
     met = np.zeros(system.hinge_law.shape[0])
+    factored = np.full(system.hinge_law.shape[0] + 1, np.nan)  # no factor yet
     start_hinges(system, u, committed, trial)
     if not initial_acceleration(system, u, v, ground_acceleration[0], a):
         _lost(0, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
@@ -319,13 +350,13 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
     for step in range(1, n_steps + 1):
         g0, g1 = ground_acceleration[step - 1], ground_acceleration[step]
         code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                        alpha, tolerance, max_iterations, committed, trial, met, newton)
+                        alpha, tolerance, max_iterations, committed, trial, met, factored, newton)
         if code == OK and hinged:
             energy[0] += hinge_energy_step(committed, trial)
             commit_hinges(trial, committed)
         elif code == FAILED and iterate:
             code = _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
-                        alpha, tolerance, max_iterations, step_cuts, committed, trial, met, newton, energy)
+                        alpha, tolerance, max_iterations, step_cuts, committed, trial, met, factored, newton, energy)
         lost_at = step // outputs.every + (step % outputs.every > 0)
         if code == NON_FINITE:
             _lost(lost_at, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
