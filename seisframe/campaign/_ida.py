@@ -1,16 +1,21 @@
 """The adaptive IDA of ``[scale] ida``: hunt, bracket, fill (Vamvatsikos & Cornell 2004).
 
-Per record (and variant), ``max_runs`` runs in all, each intensity chosen from the outcomes so far
-(`next_intensity`): the hunt climbs from ``start`` by steps that grow (the k-th is
+Each (variant, damping, record) hunts on its own, ``max_runs`` runs in all, each intensity chosen from
+the outcomes so far (`next_intensity`): the hunt climbs from ``start`` by steps that grow (the k-th is
 ``step x (1 + (k - 1) / 2)``) until a run collapses; the bracket bisects between the highest
 intensity that did not collapse below the lowest that did (0 when the first run collapses) until
 ``(high - low) / low < precision``; the fill puts the runs left in the middle of the largest gaps
 below the lowest collapse (a fill run that collapses lowers it, and the bracket resumes there). A run
 that is not ``ok`` (collapsed, and also diverged or failed: non-convergence is taken as collapse,
-as Vamvatsikos & Cornell do) counts as a collapse. The records go in rounds: each round runs the next
-intensity of every record as one set of batches, so ``max_runs`` rounds in all. A round's runs
-already stored (a resumed campaign: the intensities follow from the stored outcomes, so their keys
-are the same) are read, not run; the result is then assembled by the ordinary dynamic path.
+as Vamvatsikos & Cornell do) counts as a collapse.
+
+A hunt's runs go in sequence, the hunts side by side (`Hunts`): a hunt's next run is ready the moment
+its last one is finished, and the batches are made of the runs ready whenever a core (or a Dask
+worker) is free (`seisframe.campaign._schedule.execute_as_ready`), so no core waits for a round of
+the other records. The intensities follow from the outcomes alone, so a hunt run again with the same
+output follows its stored runs (`Hunts.replay`, by key) before it runs anything: what it reaches is
+kept, and the refusal of an output whose runs it would discard comes before any run. The result is
+then assembled by the ordinary dynamic path, every run found stored.
 """
 from __future__ import annotations
 
@@ -19,11 +24,11 @@ import math
 import numpy as np
 
 from .._errors import CampaignInterrupted
-from ..store import RunStore, read_finished
+from ..store import read_finished
 from ..vocabulary import OK
-from ._schedule import execute, interrupts_at_safe_points
+from ._schedule import execute_as_ready, interrupts_at_safe_points
 
-__all__ = ["next_intensity", "collapse_intensity", "hunt"]
+__all__ = ["next_intensity", "collapse_intensity", "Hunts", "run_hunts"]
 
 
 def next_intensity(spec, tried) -> float:
@@ -72,68 +77,163 @@ def collapse_intensity(intensity, status):
     return np.where(np.isfinite(lowest), lowest, np.nan)
 
 
-def _choose(spec, intensity, status, k):
-    """The intensity of the k-th run of every record's hunt, from its first k (in place)."""
-    n_var, n_damp, _, n_rec = intensity.shape
-    for iv, idamp, ir in np.ndindex(n_var, n_damp, n_rec):
-        tried = [(intensity[iv, idamp, j, ir], status[iv, idamp, j, ir] != OK) for j in range(k)]
-        intensity[iv, idamp, k, ir] = next_intensity(spec, tried)
+class Hunts:
+    """The hunts of an ``[scale] ida`` plan, one a (variant, damping, record), and the runs they wait for.
+
+    Each hunt's runs fill its row along ``scale`` of `intensity` and `status` in the order run; the
+    plan's factors and keys of a run are set (`DynamicPlan.set_run`) when its hunt chooses it.
+
+    Parameters
+    ----------
+    plan : DynamicPlan
+        With ``ida``.
+
+    Attributes
+    ----------
+    intensity : ndarray (variant, damping, scale, record)
+        Each run's intensity, m/s^2 (NaN: not chosen yet).
+    status : ndarray of str, the same shape
+        "" until the run's outcome is known.
+    ready : list of str
+        Keys of runs chosen and not yet given to a batch, in the order chosen.
+    """
+
+    def __init__(self, plan):
+        self.plan = plan
+        n_var, n_damp, _, n_rec = plan.shape
+        self.intensity = np.full(plan.shape, np.nan)
+        self.status = np.full(plan.shape, "", dtype=object)
+        self.done = np.zeros((n_var, n_damp, n_rec), dtype=int)
+        self.unit_factor = np.broadcast_to(plan.unit_factor, (n_var, n_rec))
+        self.outcomes = {}  # key -> status: stored, or finished now
+        self.waiting = {}  # key -> the hunts waiting for its outcome
+        self.position = {}  # key -> the grid position of the first hunt waiting for it
+        self.ready = []
+
+    @property
+    def hunts(self):
+        """Every hunt, (variant, damping, record), in the grid's order."""
+        return list(np.ndindex(self.done.shape))
+
+    def replay(self, stored):
+        """Follow every hunt through the `stored` outcomes ({key: status}) up to its first run not stored."""
+        self.outcomes.update(stored)
+        for h in self.hunts:
+            self._advance(h)
+
+    def reached(self) -> set:
+        """The keys of the runs whose outcome is known."""
+        return {str(k) for k in self.plan.keys[self.status != ""]}
+
+    def _next(self, h):
+        """The position and key of hunt `h`'s next run (None: it has had ``max_runs``)."""
+        iv, idamp, ir = h
+        k = int(self.done[h])
+        tried = [(self.intensity[iv, idamp, j, ir], self.status[iv, idamp, j, ir] != OK) for j in range(k)]
+        intensity = next_intensity(self.plan.ida, tried)
+        if not np.isfinite(intensity):
+            return None
+        at = (iv, idamp, k, ir)
+        self.intensity[at] = intensity
+        return at, self.plan.set_run(at, intensity * self.unit_factor[iv, ir])
+
+    def _advance(self, h):
+        """Hunt `h` on through the outcomes known, up to the run it has to wait for."""
+        while (step := self._next(h)) is not None:
+            at, key = step
+            if key in self.outcomes:
+                self._record(h, self.outcomes[key])
+                continue
+            if key not in self.waiting:
+                self.ready.append(key)
+                self.position[key] = at
+            self.waiting.setdefault(key, []).append(h)
+            return
+
+    def _record(self, h, status):
+        iv, idamp, ir = h
+        self.status[iv, idamp, self.done[h], ir] = str(status)
+        self.done[h] += 1
+
+    def finished(self, key, status) -> int:
+        """A run's outcome: the hunts waiting for it go on (their next runs become ready). Returns how
+        many grid positions it fills."""
+        self.outcomes[key] = str(status)
+        waiting = self.waiting.pop(key, [])
+        for h in waiting:
+            self._record(h, status)
+            self._advance(h)
+        return len(waiting)
+
+    def take(self, size):
+        """A batch of the runs ready, `size` (runs ready -> runs a batch) at most, of the group of the first
+        ready (one variant, damping and direction); None when none is ready."""
+        if not self.ready:
+            return None
+        group = self.plan.group(self.position[self.ready[0]])
+        chosen = [k for k in self.ready if self.plan.group(self.position[k]) == group][:max(1, size(len(self.ready)))]
+        taken = set(chosen)
+        self.ready = [k for k in self.ready if k not in taken]
+        return self.plan.batch([(k, *self.position[k]) for k in chosen])
+
+    def outcome(self):
+        """(intensity, status) of every run, (variant, damping, scale, record)."""
+        return self.intensity, self.status.astype(str)
 
 
-def _round(plan, k, stored, status, how, progress, check) -> int:
-    """The k-th runs of every hunt: those stored read, the others run and stored; their statuses into
-    `status` (in place). `how`: (workers, scheduler, batch_size, cores). Returns the runs computed."""
-    workers, scheduler, batch_size, cores = how
-    n_var, n_damp, _, n_rec = plan.shape
-    wanted = {str(plan.keys[iv, idamp, k, ir]) for iv, idamp, ir in np.ndindex(n_var, n_damp, n_rec)}
-    found, _ = stored.finished(wanted, list(plan.recording.peaks))
-    for run, run_status, *_ in read_finished(list(found.values()), (), ()):
-        check()
-        for at in plan.positions[run.key]:
-            status[at] = run_status
-    if found:
-        progress.advance(len(found), status[:, :, k].reshape(-1))
-    todo = sorted(wanted - set(found))
-
-    def keep(batch):
-        stored.save(batch.name, batch.keys, batch.status, batch.peaks, batch.histories, batch.diagnostics)
-        for key, run_status in zip(batch.keys, batch.status):
-            for at in plan.positions[key]:
-                status[at] = run_status
-        progress.advance(len(batch.keys), batch.status)
-
-    if todo:
-        size = batch_size or plan.batch_size(cores, len(todo))
-        execute(plan.tasks(todo, size), keep, workers=workers, scheduler=scheduler, check=check)
-    return len(todo)
+def stored_outcomes(stored, required) -> dict:
+    """The status of every run `stored` (a `RunStore`) holds with the `required` variables, by key."""
+    return {f.key: str(status) for f, status, *_ in read_finished(list(stored.usable(required).values()), (), ())}
 
 
-def hunt(plan, target, workers, scheduler, batch_size, cores, progress) -> int:
-    """Run the hunts of an ``[scale] ida`` plan round by round, setting its factors and keys.
+def run_hunts(hunts, stored, how, progress) -> int:
+    """Run the hunts' runs to their ends, each batch as soon as a worker is free, stored at once.
 
-    Each round: the next intensity of every (variant, record) from its outcomes so far, the round's
-    factors (intensity x the record's factor per unit intensity) and run keys into `plan`, the runs
-    found stored read, the others run and stored in the checkpoint folder of `target` (`workers`,
-    `scheduler`, `batch_size` as `run_campaign`'s; `cores`: how many run at once), telling `progress`
-    (`Progress`) of the runs of the grid found or finished.
+    Parameters
+    ----------
+    hunts : Hunts
+        Replayed (`Hunts.replay`): the runs ready are those no stored run answers.
+    stored : RunStore
+        Open: each finished batch goes there.
+    how : tuple
+        (workers, scheduler, batch_size, cores) as `run_campaign` takes them; `cores`: how many run at once.
+    progress : Progress
+        Told of the runs of the grid as they finish.
 
     Returns
     -------
     int
-        Runs computed (not found stored).
+        Runs computed.
+
+    Raises
+    ------
+    CampaignInterrupted
+        On Ctrl-C, with the finished runs kept in the checkpoint folder.
     """
-    status = np.full(plan.shape, "", dtype=object)
-    intensity = np.full(plan.shape, np.nan)
-    computed = 0
-    progress.planned(int(np.prod(plan.shape)), 0, 0)
-    with RunStore(target) as stored, interrupts_at_safe_points() as check:
+    workers, scheduler, batch_size, cores = how
+    plan, computed = hunts.plan, 0
+
+    def size(n_ready):
+        return batch_size or plan.batch_size(cores, n_ready)
+
+    def keep(batch):
+        nonlocal computed
+        stored.save(batch.name, batch.keys, batch.status, batch.peaks, batch.histories, batch.diagnostics)
+        computed += len(batch.keys)
+        filled = sum(hunts.finished(key, status) for key, status in zip(batch.keys, batch.status))
+        progress.advance(filled, batch.status)
+
+    with interrupts_at_safe_points() as check:
         try:
-            for k in range(plan.shape[2]):
-                _choose(plan.ida, intensity, status, k)
-                plan.set_factors(k, intensity[:, 0, k, :] * plan.unit_factor)
-                computed += _round(plan, k, stored, status, (workers, scheduler, batch_size, cores), progress, check)
+            execute_as_ready(lambda: hunts.take(size), keep, workers=workers, scheduler=scheduler, check=check)
         except KeyboardInterrupt:
-            raise CampaignInterrupted(int((status != "").sum()), int(np.prod(plan.shape)), stored.folder) from None
-    plan.ida_outcome = (intensity, status.astype(str))
+            done = int((hunts.status != "").sum())
+            raise CampaignInterrupted(done, int(np.prod(plan.shape)), _kept_in(stored, done)) from None
     return computed
 
+
+def _kept_in(stored, done):
+    """Where an interrupted hunt's finished runs are: the checkpoint folder, else the previous result (None: none)."""
+    if stored.pieces():
+        return stored.folder
+    return stored.result_path if done else None

@@ -33,7 +33,7 @@ from ._stiffening import warn_axial_stiffening
 from ._variants import (at_nodes, check_explicit, damping_ratios, damping_stiffness, damping_table, frequencies, mode_shapes,
                         mesh_layout, output_nodes, participation, prepare_variant)
 
-__all__ = ["DynamicPlan", "plan_dynamic", "achieved_damping", "frame_info", "same_nodes", "scale_periods",
+__all__ = ["DynamicPlan", "RunKeys", "plan_dynamic", "achieved_damping", "frame_info", "same_nodes", "scale_periods",
            "warn_target_coverage", "target_heading", "target_line", "BATCH_BYTES", "MAX_BATCH"]
 
 MAX_BATCH = 64
@@ -109,7 +109,9 @@ class DynamicPlan:
     n_steps : int
     unit : ndarray (record, n_steps + 1)
         Each record on the analysis grid, unscaled, m/s^2 (one row of zeros without records).
-    factors : ndarray (variant, scale, record)
+    factors : ndarray (variant, scale, record), of ``[scale] ida`` (variant, damping, scale, record)
+        The factor applied to each record (an adaptive IDA's differ by damping: each (variant, damping,
+        record) hunts on its own).
     rayleigh : ndarray (variant, damping, 2)
         (α, β) of each entry of the damping axis.
     damping_values : list
@@ -122,7 +124,7 @@ class DynamicPlan:
     scale_period : ndarray (variant,) or None
         The period of the Sa scaling, s (``[scale] sa`` and ``[scale] ida`` of Sa only).
     ida : IdaSpec or None
-        ``[scale] ida``: the factors (NaN until the hunt sets them, `set_factors`) and keys follow its runs.
+        ``[scale] ida``: the factors (NaN until the hunt sets them, `set_run`) and keys follow its runs.
     unit_factor : ndarray (variant, record) or None
         ``[scale] ida``: the factor that takes each record to an intensity of 1 m/s^2.
     ida_outcome : (ndarray, ndarray) or None
@@ -184,11 +186,32 @@ class DynamicPlan:
             out.setdefault(str(key), []).append(np.unravel_index(flat, self.shape))
         return out
 
-    def set_factors(self, k, factors):
-        """Set the factors of the k-th run of every record's hunt, (variant, record), and the run keys."""
-        self.factors[:, k, :] = factors
-        self.keys = _run_keys(self.campaign_file, (self.dt, self.n_steps, self.factors, self.rayleigh, self.nodes))
+    def factor(self, iv, idamp, iscale, irecord) -> float:
+        """The factor applied to the record of one run of the grid."""
+        if self.factors.ndim == 4:
+            return float(self.factors[iv, idamp, iscale, irecord])
+        return float(self.factors[iv, iscale, irecord])
+
+    @cached_property
+    def key_maker(self):
+        """The run keys of this plan's runs, one at a time (`RunKeys`)."""
+        return RunKeys(self.campaign_file, self.dt, self.n_steps, self.rayleigh, self.nodes)
+
+    def set_run(self, at, factor) -> str:
+        """Set the factor of one run (``[scale] ida``: its hunt chose it) and its key; return the key.
+
+        Parameters
+        ----------
+        at : tuple of int
+            (variant, damping, scale, record).
+        factor : float
+        """
+        iv, idamp, _, irecord = at
+        self.factors[at] = factor
+        key = self.key_maker.key(iv, idamp, irecord, factor)
+        self.keys[at] = key
         self.__dict__.pop("positions", None)
+        return key
 
     def batch_size(self, workers: int, runs: int) -> int:
         """Runs a batch: enough batches for every core (four each), at most `MAX_BATCH`, and at most
@@ -208,23 +231,30 @@ class DynamicPlan:
         """
         groups = {}
         for key in keys:
-            iv, idamp, iscale, irecord = self.positions[key][0]
-            group = (int(iv), int(idamp), self.directions[int(irecord)])
-            groups.setdefault(group, []).append((key, int(iscale), int(irecord)))
-        c = self.campaign_file
-        for (iv, idamp, direction), runs in groups.items():
-            variant, cv = self.variants[iv], c.variants[iv]
-            alpha, beta = self.rayleigh[iv, idamp]
+            at = self.positions[key][0]
+            groups.setdefault(self.group(at), []).append((key, *(int(i) for i in at)))
+        for runs in groups.values():
             n_batches = -(-len(runs) // size)
             for k in range(n_batches):  # near-equal batches: no small last one to wait for
-                chunk = runs[k * len(runs) // n_batches: (k + 1) * len(runs) // n_batches]
-                ground = np.stack([self.factors[iv, s, r] * self.unit[r] for _, s, r in chunk])
-                yield BatchTask(
-                    name=f"v{iv}-d{idamp}-{chunk[0][0][:16]}", keys=tuple(k for k, _, _ in chunk), variant=iv,
-                    damping=idamp, direction=direction, model=variant.model, initial=variant.initial,
-                    analysis=cv.analysis, recording=self.recording, histories=self.histories,
-                    ground=ground, dt=self.dt, alpha=float(alpha), beta=float(beta),
-                    damping_stiffness=damping_stiffness(cv))
+                yield self.batch(runs[k * len(runs) // n_batches: (k + 1) * len(runs) // n_batches])
+
+    def group(self, at):
+        """The batch group of the run at `at` (variant, damping, scale, record): its variant, damping and
+        direction (the runs of one batch share them)."""
+        return int(at[0]), int(at[1]), self.directions[int(at[3])]
+
+    def batch(self, runs) -> BatchTask:
+        """One batch of runs of one `group`: `runs` a sequence of (key, variant, damping, scale, record)."""
+        key, iv, idamp, _, _ = runs[0]
+        variant, cv = self.variants[iv], self.campaign_file.variants[iv]
+        alpha, beta = self.rayleigh[iv, idamp]
+        ground = np.stack([self.factor(*at) * self.unit[at[3]] for _, *at in runs])
+        return BatchTask(
+            name=f"v{iv}-d{idamp}-{key[:16]}", keys=tuple(k for k, *_ in runs), variant=iv,
+            damping=idamp, direction=self.directions[runs[0][4]], model=variant.model, initial=variant.initial,
+            analysis=cv.analysis, recording=self.recording, histories=self.histories,
+            ground=ground, dt=self.dt, alpha=float(alpha), beta=float(beta),
+            damping_stiffness=damping_stiffness(cv))
 
     def result(self, status, peaks, diagnostics=None) -> DynamicResult:
         """The typed result of the campaign, with the runs' status, peaks and diagnostics."""
@@ -296,28 +326,52 @@ def _record_digests(campaign_file) -> list:
             for spec in c.records]
 
 
+class RunKeys:
+    """The key of a run (see the module's docstring): the digests of what every run shares, of each
+    variant, damping and record made once, then one digest a run.
+
+    Parameters
+    ----------
+    campaign_file : CampaignFile
+    dt : float
+        s.
+    n_steps : int
+    rayleigh : ndarray (variant, damping, 2)
+    nodes : list of str
+    """
+
+    def __init__(self, campaign_file, dt, n_steps, rayleigh, nodes):
+        c = campaign_file.campaign
+        floor = ({"floor_spectra": list(c.output.spectrum_periods or DEFAULT_SPECTRUM_PERIODS)}
+                 if c.output.floor_spectra else {})
+        output = json.dumps({"nodes": nodes, "quantities": list(c.output.quantities), "every": c.output.every,
+                             "histories": c.output.histories, "drifts": c.output.drifts, "shapes": c.output.shapes,
+                             **floor})
+        self.base = _digest(__version__, FASTMATH, repr(dt), n_steps, output)
+        self.variants = [_variant_digest(cv) for cv in campaign_file.variants]
+        self.records = _record_digests(campaign_file) or ["no ground motion"]
+        stiffness = [damping_stiffness(cv) for cv in campaign_file.variants]
+        self.damping = [[repr((*(float(x) for x in pair), stiffness[iv])) for pair in rayleigh[iv]]
+                        for iv in range(rayleigh.shape[0])]
+
+    def key(self, iv, idamp, irecord, factor) -> str:
+        """The key of the run of variant `iv`, damping `idamp`, record `irecord` scaled by `factor`."""
+        return _digest(self.base, self.variants[iv], self.damping[iv][idamp], self.records[irecord],
+                       repr(float(factor)))
+
+
 def _run_keys(campaign_file, plan_parts) -> np.ndarray:
-    """The key of every run of the grid (see the module's docstring)."""
-    c = campaign_file.campaign
+    """The key of every run of the grid (see the module's docstring); `factors` (variant, scale, record),
+    or (variant, damping, scale, record) where they differ by damping."""
     dt, n_steps, factors, rayleigh, nodes = plan_parts
-    floor = {"floor_spectra": list(c.output.spectrum_periods or DEFAULT_SPECTRUM_PERIODS)} if c.output.floor_spectra else {}
-    output = json.dumps({"nodes": nodes, "quantities": list(c.output.quantities), "every": c.output.every,
-                         "histories": c.output.histories, "drifts": c.output.drifts, "shapes": c.output.shapes,
-                         **floor})
-    base = _digest(__version__, FASTMATH, repr(dt), n_steps, output)
-    variants = [_variant_digest(cv) for cv in campaign_file.variants]
-    records = _record_digests(campaign_file) or ["no ground motion"]
+    keys_of = RunKeys(campaign_file, dt, n_steps, rayleigh, nodes)
     n_var, n_damp = rayleigh.shape[:2]
-    n_scale, n_record = factors.shape[1:]
+    n_scale, n_record = factors.shape[-2:]
     keys = np.empty((n_var, n_damp, n_scale, n_record), dtype=object)
-    for iv in range(n_var):
-        stiffness = damping_stiffness(campaign_file.variants[iv])
-        for idamp in range(n_damp):
-            damping = repr((*(float(x) for x in rayleigh[iv, idamp]), stiffness))
-            for iscale in range(n_scale):
-                for irecord in range(n_record):
-                    keys[iv, idamp, iscale, irecord] = _digest(base, variants[iv], damping, records[irecord],
-                                                               repr(float(factors[iv, iscale, irecord])))
+    for at in np.ndindex(keys.shape):
+        iv, idamp, iscale, irecord = at
+        factor = factors[at] if factors.ndim == 4 else factors[iv, iscale, irecord]
+        keys[at] = keys_of.key(iv, idamp, irecord, factor)
     return keys
 
 
@@ -438,8 +492,8 @@ def plan_dynamic(campaign_file, force_step=False) -> DynamicPlan:
         if records and unit_factors is None:
             factors[iv] = scale_factors(cv.scale, records, v.first_period)
         limits[iv] = check_explicit(cv, v, iv, dt, force_step)
-    if unit_factors is not None:
-        factors[:] = np.nan  # set run by run by the hunt (`seisframe.campaign._ida.hunt`)
+    if unit_factors is not None:  # set run by run by the hunts (`seisframe.campaign._ida`), which differ by damping
+        factors = np.full((len(variants), rayleigh.shape[1], n_scale, len(records)), np.nan)
     keys = _run_keys(campaign_file, (dt, n_steps, factors, rayleigh, nodes))
     if records:
         warn_target_coverage(campaign_file, variants, periods)

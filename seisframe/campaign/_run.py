@@ -19,7 +19,7 @@ from .. import store
 from ..store import Discard, ModalResult, RunStore, StaticResult, held_result, read_finished
 from ..vocabulary import SCALE_KINDS, STATUSES, STRAIN_LIMIT
 from ._batch import run_batch
-from ._ida import hunt
+from ._ida import Hunts, run_hunts, stored_outcomes
 from ._pushover import run_pushover
 from ._plan import DynamicPlan, frame_info, plan_dynamic, same_nodes
 from ._schedule import execute, interrupts_at_safe_points, local_workers
@@ -129,13 +129,31 @@ def run_campaign(campaign_file, output=None, *, force=False, force_step=False, w
 
 
 def _run_ida(plan: DynamicPlan, target, progress, workers, scheduler, batch_size, force) -> CampaignReport:
-    """An adaptive IDA: the hunts round by round into the checkpoint (`seisframe.campaign._ida.hunt`), then
-    the result assembled from there as any dynamic campaign's (every run found stored). A result at the
-    output that the campaign would discard is refused then, after the hunt (its runs stay in the folder)."""
-    _compile(plan, progress)
-    computed = hunt(plan, target, workers, scheduler, batch_size, _workers(workers, scheduler), progress)
+    """An adaptive IDA: the hunts followed through the runs stored at the output (`Hunts.replay`), the
+    output refused there if it holds runs the campaign would discard (before any run), the hunts run to
+    their ends (`run_hunts`), then the result assembled from the checkpoint as any dynamic campaign's
+    (every run found stored)."""
+    required = _required(plan)
+    with RunStore(target) as stored:
+        hunts = Hunts(plan)
+        hunts.replay(stored_outcomes(stored, required))
+        reached = hunts.reached()
+        discard = stored.finished(reached, required)[1]
+        discard.check(force)  # before anything runs, or is written
+        progress.planned(int(np.prod(plan.shape)), int((hunts.status != "").sum()), discard.runs)
+        computed = 0
+        if hunts.ready:
+            _compile(plan, progress)
+            computed = run_hunts(hunts, stored, (workers, scheduler, batch_size, _workers(workers, scheduler)), progress)
+    plan.ida_outcome = hunts.outcome()
     report = _run_dynamic(plan, target, _Writing(progress), workers, scheduler, batch_size, force)
     return replace(report, computed=computed, kept=report.kept - computed)
+
+
+def _required(plan: DynamicPlan):
+    """The variables a stored run must have for the plan to use it: its peaks, and its histories if kept."""
+    kept = plan.recording.histories if plan.histories else ()
+    return [*plan.recording.peaks, *(f"history_{h}" for h in kept)]
 
 
 def _run_whole(campaign_file, target, force) -> CampaignReport:
@@ -226,7 +244,7 @@ def _run_dynamic(plan: DynamicPlan, target, progress, workers, scheduler, batch_
     wanted = set(plan.positions)
     with RunStore(target) as finished_runs:
         kept = plan.recording.histories if plan.histories else ()
-        required = [*plan.recording.peaks, *(f"history_{h}" for h in kept)]
+        required = _required(plan)
         found, discard = finished_runs.finished(wanted, required)
         replaced = discard.check(force)  # before anything is written
         todo = [k for k in plan.positions if k not in found]

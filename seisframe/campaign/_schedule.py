@@ -8,7 +8,6 @@ by the campaign.
 from __future__ import annotations
 
 import contextlib
-import itertools
 import os
 import signal
 import threading
@@ -18,7 +17,7 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from .._errors import SeisframeError
 from ._batch import run_batch
 
-__all__ = ["execute", "local_workers", "dask_client", "interrupts_at_safe_points"]
+__all__ = ["execute", "execute_as_ready", "local_workers", "dask_client", "interrupts_at_safe_points"]
 
 POLL = 0.1
 """s between two looks at the workers and at Ctrl-C."""
@@ -70,47 +69,72 @@ def execute(tasks, on_result, *, workers=None, scheduler=None, check=lambda: Non
     check : callable, optional
         Called between batches and every `POLL` seconds; raises KeyboardInterrupt to stop.
     """
+    tasks = iter(tasks)
+    execute_as_ready(lambda: next(tasks, None), on_result, workers=workers, scheduler=scheduler, check=check)
+
+
+def execute_as_ready(next_task, on_result, *, workers=None, scheduler=None, check=lambda: None):
+    """Run batches as they become ready, handing each `BatchResult` to `on_result` as it comes: each
+    time a worker is free (and at the start) `next_task` is asked for the next batch; it may say none is
+    ready yet (None) while others run, and a result may make more ready (an adaptive IDA's next runs).
+    Ends when nothing runs and `next_task` has none.
+
+    Parameters
+    ----------
+    next_task : callable
+        () -> BatchTask, or None when none is ready now. Called in the caller's thread.
+    on_result, workers, scheduler, check
+        As `execute`.
+    """
     if scheduler is not None:
-        return _execute_dask(tasks, on_result, scheduler, check)
-    return _execute_local(tasks, on_result, local_workers(workers), check)
+        return _execute_dask(next_task, on_result, scheduler, check)
+    return _execute_local(next_task, on_result, local_workers(workers), check)
 
 
-def _execute_local(tasks, on_result, workers, check):
-    tasks = iter(tasks)  # a pool even for one worker: the caller's thread stays free to take Ctrl-C
+def _ready(next_task, room):
+    """Up to `room` batches from `next_task`, fewer when it has no more ready."""
+    out = []
+    while len(out) < room and (task := next_task()) is not None:
+        out.append(task)
+    return out
+
+
+def _execute_local(next_task, on_result, workers, check):
+    # a pool even for one worker: the caller's thread stays free to take Ctrl-C
     pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="seisframe")
     pending = set()
     try:
-        for task in itertools.islice(tasks, workers + 1):
-            pending.add(pool.submit(run_batch, task))
+        pending.update(pool.submit(run_batch, task) for task in _ready(next_task, workers + 1))
         while pending:
             done, pending = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
             check()
             for future in done:
                 on_result(future.result())
-                for task in itertools.islice(tasks, 1):
-                    pending.add(pool.submit(run_batch, task))
+            pending.update(pool.submit(run_batch, task) for task in _ready(next_task, workers + 1 - len(pending)))
     finally:  # on an interrupt: drop what has not started, do not wait for what has
         pool.shutdown(wait=not pending, cancel_futures=True)
 
 
-def _execute_dask(tasks, on_result, client, check):
+def _execute_dask(next_task, on_result, client, check):
     from distributed import as_completed
 
     n_workers = max(1, len(client.scheduler_info().get("workers", {})))
-    tasks = iter(tasks)
-    futures = [client.submit(run_batch, task, pure=False) for task in itertools.islice(tasks, n_workers + 1)]
+    futures = [client.submit(run_batch, task, pure=False) for task in _ready(next_task, n_workers + 1)]
     flow = as_completed(futures)
+    running = len(futures)
     try:
-        while not flow.is_empty():
+        while running:
             check()
             if not flow.has_ready():
                 time.sleep(POLL)
                 continue
             for future in flow.next_batch(block=False):
+                running -= 1
                 on_result(future.result())
                 future.release()
-                for task in itertools.islice(tasks, 1):
-                    flow.add(client.submit(run_batch, task, pure=False))
+            for task in _ready(next_task, n_workers + 1 - running):
+                flow.add(client.submit(run_batch, task, pure=False))
+                running += 1
     except BaseException:
         client.cancel(list(flow.futures) if hasattr(flow, "futures") else futures)
         raise

@@ -504,18 +504,14 @@ class Campaign(_Table):
 
     @model_validator(mode="after")
     def _ida_finds_collapses(self):
-        """`[scale] ida` hunts for collapses: it needs records, `[analysis] collapse`, one damping value."""
+        """`[scale] ida` hunts for collapses: it needs records and `[analysis] collapse` (each damping value
+        hunts on its own)."""
         if self.scale.ida is None:
             return self
         if self.analysis.collapse is None:
             raise ValueError("scale.ida: the hunt looks for collapses; give [analysis] collapse = { drift = ... }")
         if not self.records:
             raise ValueError("scale.ida: an IDA scales records; give [[records]]")
-        damping = self.damping
-        count = 1 if damping is None else len(damping.zeta if damping.zeta is not None else damping.alpha)
-        if count > 1:
-            raise ValueError(f"scale.ida: one damping value at a time (the hunt's intensities differ by damping; "
-                             f"[damping] gives {count})")
         if "scale" in " ".join(self.variants):
             raise ValueError("scale.ida: [variants] may not vary the scale")
         return self

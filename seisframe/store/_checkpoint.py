@@ -162,6 +162,21 @@ class RunStore:
                     in_pieces += 1
         return found, Discard(held, in_result, in_pieces, self.folder)
 
+    def usable(self, required=()) -> dict:
+        """Every run stored (in the previous result and the checkpoint) with the `required` variables (as
+        `finished` takes them), by key: what an adaptive IDA's hunts may follow before they know their keys.
+
+        Returns
+        -------
+        dict of str to Finished
+        """
+        found = {key: Finished(key, self.result_path, at, True)
+                 for key, at in _result_keys(self.result_path, [n.removeprefix("history_") for n in required])}
+        for piece, keys, stored in self._piece_keys():
+            if set(required) <= stored:
+                found.update((key, Finished(key, piece, row, False)) for row, key in enumerate(keys))
+        return found
+
     def held_runs(self) -> int:
         """Finished runs of the checkpoint's pieces (of any campaign)."""
         return sum(len(keys) for _, keys, _ in self._piece_keys())

@@ -205,7 +205,7 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
     if np.isfinite(result.critical_step).any():
         ds["critical_step"] = (("variant",), result.critical_step, attributes("critical_step"))
     if result.records:
-        ds["scale_factor"] = (("variant", "scale", "record"), result.scale_factor, attributes("scale_factor"))
+        ds["scale_factor"] = (_input_dims(result), result.scale_factor, attributes("scale_factor"))
         ds.attrs["record_processing"] = result.processing
         ds = _intensity(ds, result)
         ds = _target(ds, result)
@@ -232,14 +232,27 @@ def _target(ds, result: DynamicResult):
     return ds
 
 
+def _input_dims(result: DynamicResult):
+    """The dims of the scaled inputs' variables: (variant, scale, record), or (variant, damping, scale,
+    record) where the factors differ by damping (an adaptive IDA: each damping hunts on its own)."""
+    if np.ndim(result.scale_factor) == 4:
+        return ("variant", "damping", "scale", "record")
+    return ("variant", "scale", "record")
+
+
+def _first_factors(result: DynamicResult):
+    """The factors of variant 0 (and damping 0), (scale, record): those of ``ground_acceleration``."""
+    factor = np.asarray(result.scale_factor)
+    return factor[0, 0] if factor.ndim == 4 else factor[0]
+
+
 def _intensity(ds, result: DynamicResult):
-    """Intensity measures of every input (variant, scale, record) and the records' 5 % spectra."""
-    factor = np.abs(result.scale_factor)
+    """Intensity measures of every input (variant, scale, record; with damping where the factors differ
+    by it) and the records' 5 % spectra."""
+    factor, dims = np.abs(result.scale_factor), _input_dims(result)
     for name, m in MEASURES.items():
-        ds[name] = (("variant", "scale", "record"), factor ** m.power * result.measures[m.key][None, None, :],
-                    attributes(name))
-        ds[f"applied_{name}"] = (("variant", "scale", "record"),
-                                 factor ** m.power * result.applied_measures[m.key][None, None, :],
+        ds[name] = (dims, factor ** m.power * result.measures[m.key], attributes(name))
+        ds[f"applied_{name}"] = (dims, factor ** m.power * result.applied_measures[m.key],
                                  attributes(f"applied_{name}"))
     ds = ds.assign_coords(period=("period", result.periods, {"units": "s", "long_name": "period"}))
     ds["spectrum"] = (("record", "period"), result.spectrum, attributes("spectrum"))
@@ -341,7 +354,7 @@ class ResultFile:
             ground = _time_variable(nc, "ground_acceleration", ("scale", "record", "time"), (1, 1, result.n_time))
             unit = result.unit_ground[:, :: result.every]
             for i in range(len(result.scale_values)):
-                ground[i] = result.scale_factor[0, i][:, None] * unit
+                ground[i] = _first_factors(result)[i][:, None] * unit
         for name in recording.histories:
             self._variables[name] = _time_variable(nc, name, (*run, *history_dims(name)),
                                                    (1,) * len(run) + (result.n_time, *recording.shape(name)))

@@ -293,6 +293,8 @@ class DynamicResult:
     scale_kind : {"factor", "pga", "sa", "ida"}
     scale_values : list of float
     scale_factor : ndarray (variant, scale, record)
+        (variant, damping, scale, record) of an adaptive IDA (each damping hunts on its own); so are then
+        the intensity measures of the scaled inputs.
     rayleigh_alpha, rayleigh_beta : ndarray (variant, damping)
         1/s and s.
     critical_step : ndarray (variant,)
