@@ -4,10 +4,10 @@ fractiles, lognormal fragility functions, tables of peaks, the FEMA P695 collaps
 
 scipy is imported only when a fragility is fitted or evaluated, or a P695 margin computed.
 """
-from ._fragility import (BETA_SPAN, FLAT, METHODS, Fragility, NotIdentifiedWarning, capacities, fit_capacities,
-                         fit_stripes, fragility)
+from ._fragility import (BETA_SPAN, FLAT, METHODS, Fragility, NotIdentifiedWarning, capacities, collapse_fragility,
+                         fit_capacities, fit_stripes, fragility)
 from ._ida import FRACTILES, GRID_POINTS, curve_at, ida_curves, ida_fractiles, stopped_percentile
-from ._measure import AUTO_MEASURE, MEASURE_NAMES, first_flexible_period, intensity_measure, scaling_period
+from ._measure import AUTO_MEASURE, MEASURE_NAMES, first_flexible_period, ida_measure, intensity_measure, scaling_period
 from ._p695 import (BETA_RTR_MAX, BETA_STEP, MCE_OVER_DESIGN, QUALITY, SDCS, SSF_DUCTILITIES, SSF_PERIODS,
                     SSF_TABLE_7_1A, SSF_TABLE_7_1B, CollapseMargin, acceptable_acmr, collapse_intensities,
                     collapse_margin, mce_demand, median_collapse_intensity, record_to_record_dispersion,
@@ -17,9 +17,9 @@ from ._table import peak_table, run_table
 
 __all__ = [
     "BETA_SPAN", "FLAT", "METHODS", "Fragility", "NotIdentifiedWarning", "capacities", "fit_capacities", "fit_stripes",
-    "fragility",
+    "fragility", "collapse_fragility",
     "FRACTILES", "GRID_POINTS", "curve_at", "ida_curves", "ida_fractiles", "stopped_percentile",
-    "AUTO_MEASURE", "MEASURE_NAMES", "first_flexible_period", "intensity_measure", "scaling_period",
+    "AUTO_MEASURE", "MEASURE_NAMES", "first_flexible_period", "ida_measure", "intensity_measure", "scaling_period",
     "BETA_RTR_MAX", "BETA_STEP", "MCE_OVER_DESIGN", "QUALITY", "SDCS", "SSF_DUCTILITIES", "SSF_PERIODS",
     "SSF_TABLE_7_1A", "SSF_TABLE_7_1B", "CollapseMargin", "acceptable_acmr", "collapse_intensities", "collapse_margin",
     "mce_demand", "median_collapse_intensity", "record_to_record_dispersion", "spectral_shape_factor",

@@ -19,10 +19,11 @@ import numpy as np
 import pandas as pd
 
 from .._errors import SeisframeError, SeisframeWarning
-from ._ida import ida_curves
+from ._ida import _in_order, ida_curves
 from ._select import names
 
-__all__ = ["METHODS", "BETA_SPAN", "FLAT", "NotIdentifiedWarning", "Fragility", "fragility", "fit_capacities",
+__all__ = ["METHODS", "BETA_SPAN", "FLAT", "NotIdentifiedWarning", "Fragility", "fragility", "collapse_fragility",
+           "fit_capacities",
            "fit_stripes", "capacities"]
 
 METHODS = ("stripes", "ida")
@@ -422,13 +423,37 @@ def _single_curve_set(curves, variant, damping):
     return curves
 
 
+SAME_LEVEL = 1e-9
+"""Relative difference under which two runs of an adaptive IDA are at one intensity (one row of the counts)."""
+
+
 def _counts(curves, exceeded, not_ok):
-    """The observed exceedances per scale level."""
+    """The observed exceedances per scale level; of an adaptive IDA (its scale axis the runs' index),
+    per distinct intensity its runs were at."""
+    if curves.attrs.get("scale_kind") == "ida":
+        return _counts_by_intensity(curves["im"].values, exceeded, not_ok)
     table = pd.DataFrame({
         "im": curves["im"].median("record").values,
         "runs": np.full(curves.sizes["scale"], curves.sizes["record"]),
         "exceeded": exceeded.sum(axis=1), "not_ok": not_ok.sum(axis=1),
     }, index=pd.Index(curves["scale"].values, name="scale"))
+    table["fraction"] = table["exceeded"] / table["runs"]
+    return table
+
+
+def _counts_by_intensity(im, exceeded, not_ok):
+    """The observed exceedances of runs grouped by their intensity (to `SAME_LEVEL`), ascending: one row a
+    distinct intensity (index ``level``, 0 up), its ``im`` the lowest of the group."""
+    im, exceeded, not_ok = (np.asarray(a).ravel() for a in (im, exceeded, not_ok))
+    kept = np.isfinite(im)
+    im, exceeded, not_ok = im[kept], exceeded[kept], not_ok[kept]
+    order = np.argsort(im, kind="stable")
+    im, exceeded, not_ok = im[order], exceeded[order], not_ok[order]
+    new_level = np.concatenate([[True], np.diff(im) > SAME_LEVEL * np.abs(im[1:])]) if im.size else np.zeros(0, bool)
+    level = np.cumsum(new_level) - 1
+    table = pd.DataFrame({"im": im[new_level], "runs": np.bincount(level), "exceeded": np.bincount(level, exceeded),
+                          "not_ok": np.bincount(level, not_ok)}, index=pd.RangeIndex(int(new_level.sum()), name="level"))
+    table[["exceeded", "not_ok"]] = table[["exceeded", "not_ok"]].astype(int)
     table["fraction"] = table["exceeded"] / table["runs"]
     return table
 
@@ -442,8 +467,9 @@ def fragility(source, limit, quantity="peak_displacement", *, method="stripes", 
     source : xarray.Dataset
         A result (the other arguments choose the curves, as `ida_curves`) or curves `ida_curves` gave,
         of one variant and one damping.
-    limit : float
-        The response that defines the limit state, in the quantity's units (> 0).
+    limit : float or None
+        The response that defines the limit state, in the quantity's units (> 0); None: the collapse
+        fragility (`collapse_fragility`; `quantity`, `method` and the location are not used).
     quantity, node, support, axis, select, variant, damping, measure
         As `ida_curves`; with several variants or dampings, `variant` and `damping` are needed.
     method : {"stripes", "ida"}
@@ -469,6 +495,8 @@ def fragility(source, limit, quantity="peak_displacement", *, method="stripes", 
     """
     if method not in METHODS:
         raise SeisframeError(f"method '{method}' is unknown (one of {', '.join(METHODS)})")
+    if limit is None:
+        return collapse_fragility(source, variant=variant, damping=damping, measure=measure, said=said)
     if not (np.isfinite(limit) and limit > 0.0):
         raise SeisframeError(f"limit {limit!r} is not a positive number")
     curves = source if "on_curve" in source else ida_curves(
@@ -493,6 +521,75 @@ def fragility(source, limit, quantity="peak_displacement", *, method="stripes", 
     series = pd.Series(capacity, index=pd.Index(curves["record"].values, name="record"), name="capacity")
     return Fragility(fit.median, fit.beta, method, treated_as_exceedance=int(stopped.sum()),
                      censored=int(censored.sum()), capacities=series, **common, **_identification(fit))
+
+
+def collapse_fragility(ds, *, variant=None, damping=None, measure="auto", said=None):
+    """The lognormal fragility of collapse, fitted to the records' collapse intensities.
+
+    The capacities are `seisframe.analysis.collapse_intensities`: of an adaptive IDA its stored
+    ``collapse_intensity`` (the lowest intensity whose run is not ok, to the hunt's precision), of an IDA
+    on a grid of levels each record's lowest level whose run ``collapsed``. A record that never collapses
+    is right-censored at the highest intensity it was run at (all its runs ok), and the fit is
+    `fit_capacities`' (the moments of ln IM, or with censored records the censored likelihood).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dynamic result with records, of one variant and damping or with `variant` and `damping` given.
+    variant, damping : optional
+        As `ida_curves`.
+    measure : str
+        The intensity measure: ``auto`` (the scale's kind); of an adaptive IDA only its own measure
+        (``sa`` or ``pga``), that of its stored collapse intensities.
+    said : callable, optional
+        As `fragility`.
+
+    Returns
+    -------
+    Fragility
+        ``method`` ``ida``, ``limit`` NaN, ``quantity`` ``collapse``; ``capacities`` each record's collapse
+        intensity (NaN: censored), ``censored`` how many records never collapse, ``treated_as_exceedance``
+        the records that collapse; ``counts`` the runs and those not ok at each level (of an adaptive
+        IDA at each distinct intensity run).
+
+    Raises
+    ------
+    SeisframeError
+        A result with no collapse to read (no adaptive IDA, no run collapsed), another measure than an
+        adaptive IDA's own, fewer than two records that collapse.
+    """
+    from ._measure import ida_measure, intensity_measure
+    from ._p695 import collapse_intensities
+    from ._select import require_records, select_runs
+    from ..vocabulary import OK
+
+    if "on_curve" in ds:
+        raise SeisframeError("the collapse fragility (no limit) reads a result, not IDA curves: give the dataset")
+    require_records(ds)
+    own = ida_measure(ds)
+    if own is not None and measure not in ("auto", own, "ida"):
+        raise SeisframeError(f"measure '{measure}': the adaptive IDA's collapse intensities are in {own}; use "
+                             f"measure auto (or give a limit to fit along the curves in {measure})")
+    if own is None and not (ds["status"].astype(str) == "collapsed").any():
+        raise SeisframeError("no run of the result collapsed (no [analysis] collapse, or none reached it): give "
+                             "the limit of a peak response (--limit)")
+    found = _single_curve_set(collapse_intensities(ds, measure="auto" if own else measure, variant=variant,
+                                                   damping=damping), variant, damping)
+    im = _single_curve_set(select_runs(intensity_measure(ds, "auto" if own else measure), ds, variant, damping),
+                           variant, damping)
+    status = _single_curve_set(select_runs(ds["status"].astype(str), ds, variant, damping), variant, damping)
+    capacity, censored_at = found.values.astype(float), found["censored_at"].values.astype(float)
+    im, status = _in_order(im), _in_order(status)  # (scale, record), a grid's levels ascending
+    not_ok = (status != OK).values
+    units = im.attrs.get("units", "")
+    censored = np.isnan(capacity) & np.isfinite(censored_at)
+    fit = _capacities_fit(capacity[np.isfinite(capacity)], censored_at[censored],
+                          units if said is None else said(units))
+    counts = _counts_by_intensity(im.values, not_ok, not_ok) if own else _counts(im.to_dataset(name="im"), not_ok, not_ok)
+    series = pd.Series(capacity, index=pd.Index(found["record"].values, name="record"), name="capacity")
+    return Fragility(fit.median, fit.beta, "ida", float("nan"), counts, treated_as_exceedance=int(np.isfinite(capacity).sum()),
+                     censored=int(censored.sum()), capacities=series, measure=str(im.name), im_units=units,
+                     quantity="collapse", units="", location="", **_identification(fit))
 
 
 def _identification(fit):

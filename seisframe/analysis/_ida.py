@@ -92,7 +92,8 @@ def ida_curves(ds, quantity="peak_displacement", *, node=None, support=None, axi
     xarray.Dataset
         Along (variant, damping, scale, record), the scale ascending, those chosen dropped:
 
-        - ``im`` (variant, scale, record): the intensity measure, in its units;
+        - ``im`` (variant, scale, record): the intensity measure, in its units (of an adaptive IDA
+          (variant, damping, scale, record): each damping hunts at its own intensities);
         - ``peak``: each run's stored peak (NaN for a run diverged or failed; a collapsed run's is what it
           reached), in the quantity's units;
         - ``response``: ``peak`` on the curve, NaN from the record's first run not ok on (a collapsed
@@ -101,12 +102,13 @@ def ida_curves(ds, quantity="peak_displacement", *, node=None, support=None, axi
         - ``last_ok`` (variant, damping, record): index along scale of the curve's last point (-1:
           the lowest scale is not ok); ``stopped``: the curve stops before the highest scale.
 
-        Attributes ``quantity``, ``location``, ``measure``.
+        Attributes ``quantity``, ``location``, ``measure``, ``scale_kind`` (the scale's kind: ``ida`` for
+        an adaptive IDA).
     """
     peaks = at_location(peak_variable(ds, quantity), node, support, axis, select)
     status = select_runs(ds["status"].astype(str), ds, variant, damping)
     peaks = select_runs(peaks, ds, variant, damping)
-    im = select_runs(intensity_measure(ds, measure), ds, variant)
+    im = select_runs(intensity_measure(ds, measure), ds, variant, damping)
     if ds["scale"].attrs.get("kind") == "ida":  # an adaptive IDA: each record's runs by its intensity
         peaks, status, im = _by_intensity(peaks, im), _by_intensity(status, im), _by_intensity(im, im)
     else:
@@ -117,7 +119,8 @@ def ida_curves(ds, quantity="peak_displacement", *, node=None, support=None, axi
     curves = xr.Dataset({
         "im": im, "peak": peaks, "response": response, "status": status, "on_curve": on_curve,
         "last_ok": on_curve.sum("scale") - 1, "stopped": ~on_curve.isel(scale=-1, drop=True)})
-    curves.attrs = {"quantity": str(peaks.name), "location": peaks.attrs.get("location", ""), "measure": str(im.name)}
+    curves.attrs = {"quantity": str(peaks.name), "location": peaks.attrs.get("location", ""), "measure": str(im.name),
+                    "scale_kind": str(ds["scale"].attrs.get("kind", "factor"))}
     return curves
 
 

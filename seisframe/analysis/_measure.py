@@ -1,4 +1,5 @@
-"""The intensity measure of every scaled input of a result: (variant, scale, record)."""
+"""The intensity measure of every scaled input of a result: (variant, scale, record), and of an adaptive
+IDA (variant, damping, scale, record): each damping hunts on its own."""
 from __future__ import annotations
 
 import tomllib
@@ -7,10 +8,10 @@ import numpy as np
 import xarray as xr
 
 from .._errors import SeisframeError
-from ..vocabulary import MEASURES, SCALE_KINDS, attributes
+from ..vocabulary import MEASURES, RUN_DIMS, SCALE_KINDS, attributes
 from ._select import names, require_records
 
-__all__ = ["MEASURE_NAMES", "AUTO_MEASURE", "intensity_measure", "first_flexible_period", "scaling_period"]
+__all__ = ["MEASURE_NAMES", "AUTO_MEASURE", "intensity_measure", "ida_measure", "first_flexible_period", "scaling_period"]
 
 AUTO_MEASURE = {"pga": "pga", "sa": "sa", "factor": "pga", "ida": "ida"}
 """The measure ``auto`` reads, by the kind of the scale axis (``ds.scale.attrs["kind"]``)."""
@@ -88,11 +89,16 @@ def _spectrum_at(ds, period):
     return xr.DataArray(values, dims=("variant", "record"))
 
 
+def _in_run_order(data):
+    """`data` with its run axes in `RUN_DIMS` order (variant, [damping,] scale, record)."""
+    return data.transpose(*[d for d in RUN_DIMS if d in data.dims])
+
+
 def _sa_first_mode(ds):
     """Sa(T1, 5 %) of every scaled input: |scale_factor| times the unscaled record's stored spectrum."""
     period = first_flexible_period(ds)
     sa = np.abs(ds["scale_factor"]) * _spectrum_at(ds, period)
-    sa = sa.transpose("variant", "scale", "record").assign_coords(first_period=period)
+    sa = _in_run_order(sa).assign_coords(first_period=period)
     sa.attrs = {"units": "m/s^2", "long_name": "Sa(T1, 5 %) of the scaled input, T1 the variant's first "
                 "flexible-mode period (stored spectrum, linear in T)"}
     return sa.rename("sa_t1")
@@ -112,12 +118,24 @@ def _sa_target(ds):
 
 
 def _ida_intensity(ds):
-    """The intensity of each run of an adaptive IDA (``[scale] ida``, one damping value), m/s^2."""
+    """The intensity of each run of an adaptive IDA (``[scale] ida``), m/s^2, (variant, damping, scale, record)."""
     if "ida_intensity" not in ds:
         raise SeisframeError("measure 'auto': the scale of this result says ida, but it stores no ida_intensity")
-    im = ds["ida_intensity"].isel(damping=0, drop=True).transpose("variant", "scale", "record").copy()
+    im = _in_run_order(ds["ida_intensity"]).copy()
     im.attrs = attributes("ida_intensity")
     return im.rename("ida_intensity")
+
+
+def ida_measure(ds):
+    """The measure an adaptive IDA hunts in, ``sa`` or ``pga`` (its campaign's ``[scale] ida`` measure);
+    None for a result of another scale."""
+    if ds["scale"].attrs.get("kind") != "ida":
+        return None
+    try:
+        spec = tomllib.loads(ds.attrs.get("campaign", "")).get("scale", {}).get("ida", {})
+    except tomllib.TOMLDecodeError:
+        spec = {}
+    return str(spec.get("measure", "sa"))
 
 
 def intensity_measure(ds, measure="auto"):
@@ -133,7 +151,7 @@ def intensity_measure(ds, measure="auto"):
         - a stored measure of the scaled input (``pga`` m/s^2, ``pgv`` m/s, ``pgd`` m,
           ``arias_intensity`` m/s, ``significant_duration`` s, ``cav`` m/s), read as stored;
         - ``sa``: the target Sa(T, 5 %) of a result scaled to Sa, m/s^2, at the period it was scaled at
-          (exact: the campaign scaled each record to it);
+          (exact: the campaign scaled each record to it); of an adaptive IDA of Sa, its ``ida_intensity``;
         - ``sa_t1``: Sa(T1, 5 %), m/s^2, T1 = 1 / ``frequency`` of the variant's first flexible mode
           (rigid modes skipped): the stored spectrum of the unscaled record, interpolated linearly in
           the period (exact at a stored period), times ``|scale_factor|``; coordinate
@@ -144,7 +162,8 @@ def intensity_measure(ds, measure="auto"):
     Returns
     -------
     xarray.DataArray
-        (variant, scale, record), named after the measure, with ``units`` and ``long_name``.
+        (variant, scale, record), named after the measure, with ``units`` and ``long_name``; of an
+        adaptive IDA (variant, damping, scale, record), each damping's hunt at its own intensities.
 
     Raises
     ------
@@ -154,6 +173,8 @@ def intensity_measure(ds, measure="auto"):
     require_records(ds)
     kind = ds["scale"].attrs.get("kind", "factor")
     name = AUTO_MEASURE.get(kind, "pga") if measure == "auto" else measure
+    if name == "sa" and ida_measure(ds) == "sa":  # an adaptive IDA of Sa: each run's Sa is its intensity
+        return _ida_intensity(ds).rename("sa")
     if name == "sa":
         return _sa_target(ds)
     if name == "ida":
@@ -164,6 +185,6 @@ def intensity_measure(ds, measure="auto"):
         raise SeisframeError(f"measure '{measure}': unknown (one of {names(MEASURE_NAMES, limit=20)})")
     if name not in ds:
         raise SeisframeError(f"measure '{name}': the result does not store it")
-    im = ds[name].transpose("variant", "scale", "record").copy()
+    im = _in_run_order(ds[name]).copy()
     im.attrs = attributes(name)
     return im.rename(name)

@@ -231,20 +231,34 @@ def _where(ds, v, d):
     return lambda r: f"record {ds['record'].values[r]} (variant {v}, damping {damping})"
 
 
+def _one_set(data, v, d):
+    """(scale, record) of variant `v`, damping index `d` (an intensity measure without damping: the variant's)."""
+    data = data.isel(variant=v)
+    return (data.isel(damping=d) if "damping" in data.dims else data).transpose("scale", "record")
+
+
+def _ladder(im, *others):
+    """One variant and damping's (scale, record) arrays with each record's runs by ascending intensity
+    `im` (an adaptive IDA's scale axis is its runs' index; a grid's levels are already so, `_in_order`)."""
+    order = np.argsort(im, axis=0, kind="stable")
+    return [np.take_along_axis(a, order, axis=0) if a is not None else None for a in (im, *others)]
+
+
 def _from_grid(ds, drift_limit, quantity, measure, known):
-    """The collapse intensities of a grid IDA (the scale axis a ladder of intensities)."""
-    im = _in_order(intensity_measure(ds, measure)).transpose("variant", "scale", "record")
-    status = _in_order(ds["status"].astype(str)).transpose("variant", "damping", "scale", "record")
+    """The collapse intensities of an IDA on its runs: a grid's (the scale axis a ladder of intensities)
+    or, with `drift_limit`, an adaptive IDA's (each record's runs taken by ascending intensity)."""
+    im = _in_order(intensity_measure(ds, measure))
+    status = _in_order(ds["status"].astype(str))
     response = None
     if drift_limit is not None:
-        response = _in_order(_largest(peak_variable(ds, quantity))).transpose("variant", "damping", "scale", "record")
+        response = _in_order(_largest(peak_variable(ds, quantity)))
     shape = (ds.sizes["variant"], ds.sizes["damping"], ds.sizes["record"])
     intensity, censored_at = np.full(shape, np.nan), np.full(shape, np.nan)
     for v in range(shape[0]):
         for d in range(shape[1]):
-            values = None if response is None else response.values[v, d]
-            intensity[v, d], censored_at[v, d] = _grid_set(im.values[v], status.values[v, d], values, drift_limit,
-                                                           known, _where(ds, v, d))
+            values = None if response is None else _one_set(response, v, d).values
+            ladder = _ladder(_one_set(im, v, d).values, _one_set(status, v, d).values, values)
+            intensity[v, d], censored_at[v, d] = _grid_set(*ladder[:2], ladder[2], drift_limit, known, _where(ds, v, d))
     units = im.attrs.get("units", "")
     if drift_limit is None:
         words = f"lowest {im.name} whose run is {' or '.join(known)}"
@@ -265,12 +279,14 @@ def _intensities(ds, intensity, censored_at, units, words):
 
 
 def _stored(ds):
-    """The adaptive IDA's ``collapse_intensity``, with no known censoring level."""
+    """The adaptive IDA's ``collapse_intensity``, censored where NaN at its record's highest ``ida_intensity``
+    (every run of a record that never collapses is ok)."""
     stored = ds["collapse_intensity"].transpose("variant", "damping", "record")
-    censored = xr.full_like(stored, np.nan)
-    censored.attrs = {"units": stored.attrs.get("units", ""), "long_name": "highest intensity run without collapse "
-                      "(not stored by the adaptive IDA)"}
-    return stored.assign_coords(censored_at=censored).rename("collapse_intensity")
+    censored = ds["ida_intensity"].max("scale").transpose(*stored.dims).where(stored.isnull())
+    censored.attrs = {"units": stored.attrs.get("units", ""),
+                      "long_name": "highest intensity run without collapse (censored records)"}
+    return stored.assign_coords(censored_at=censored.drop_vars([c for c in censored.coords if c not in censored.dims]))\
+        .rename("collapse_intensity")
 
 
 def collapse_intensities(ds, *, drift_limit=None, quantity="peak_drift_ratio", measure="sa",

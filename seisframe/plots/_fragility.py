@@ -11,6 +11,7 @@ from .. import analysis
 from .._errors import SeisframeError
 from ._figure import BOLD, LABEL_GID, new_figure
 from ._ida import curve_selection, log_axes, measure_label
+from ._result import choose_run
 from ._units import shown
 
 __all__ = ["CURVE_POINTS", "fragility_data", "plot_fragility"]
@@ -36,12 +37,29 @@ def fragility_data(ds, options):
     run : Run
     where : str
     """
-    if options.limit is None:
-        raise SeisframeError("--limit: fragility needs the limit of the peak response, in its units "
-                             "(e.g. --limit 0.05 for a displacement of 5 cm)")
-    arguments, run, where = curve_selection(ds, options, "fragility")
     said = partial(shown, system=options.units)  # the refusals and the note in the units the IM is drawn in
+    if options.limit is None:
+        return _collapse_data(ds, options, said)
+    arguments, run, where = curve_selection(ds, options, "fragility")
     return analysis.fragility(ds, options.limit, method=options.method, said=said, **arguments), run, where
+
+
+def _collapse_data(ds, options, said):
+    """Without ``--limit``: the collapse fragility (`seisframe.analysis.collapse_fragility`) of a result
+    whose runs collapse (an adaptive IDA's ``collapse_intensity``, or a grid's runs ``collapsed``)."""
+    collapses = "collapse_intensity" in ds or ("status" in ds and bool((ds["status"].astype(str) == "collapsed").any()))
+    if not collapses:
+        raise SeisframeError("--limit: fragility needs the limit of the peak response, in its units "
+                             "(e.g. --limit 0.05 for a displacement of 5 cm), or a result whose runs collapse")
+    if "record" not in ds.dims or "scale" not in ds.dims:
+        raise SeisframeError("needs records and a scale axis; this result has none")
+    if options.choice.scale is not None or options.choice.record is not None:
+        raise SeisframeError("--scale, --record: fragility draws every scale and record")
+    run = choose_run(ds, ["variant", "damping"], options.choice, what="fragility")
+    damping = float(ds["damping"].values[run.index["damping"]])
+    f = analysis.collapse_fragility(ds, variant=int(run.index["variant"]), damping=damping, measure=options.measure,
+                                    said=said)
+    return f, run, ""
 
 
 def _im_grid(f):
@@ -65,7 +83,7 @@ def _draw_observed(ax, f, im):
     """
     counts = f.counts
     ax.plot(im(counts["im"].values), counts["fraction"].values, "o", color="tab:blue", markersize=5,
-            linestyle="none", label="observed: fraction of the runs of the level exceeding", gid="observed")
+            linestyle="none", label=_observed_label(f), gid="observed")
     rows = list(zip(counts["im"].values, counts["fraction"].values, counts["exceeded"].values, counts["runs"].values))
     labels = [ax.annotate(f"{n}/{total}", (im(float(level)), float(fraction)), textcoords="offset points",
                           xytext=(4, -10), fontsize=6, gid=LABEL_GID)
@@ -76,6 +94,13 @@ def _draw_observed(ax, f, im):
         ax.plot(im(capacity), share, drawstyle="steps-post", color="tab:green", linewidth=1.0,
                 label=f"capacities of the {f.capacities.size} records (empirical)", gid="capacities")
     return labels
+
+
+def _observed_label(f):
+    """What the observed points are: per scale level, or per intensity run (an adaptive IDA's counts)."""
+    where = "at each intensity run" if f.counts.index.name == "level" else "of the level"
+    what = "collapsing (not ok)" if f.quantity == "collapse" else "exceeding"
+    return f"observed: fraction of the runs {where} {what}"
 
 
 def _draw_fit(ax, f, im, x):
@@ -111,20 +136,34 @@ def plot_fragility(ds, options, name):
     matplotlib.figure.Figure
     """
     f, run, where = fragility_data(ds, options)
-    x, response = shown(f.im_units, options.units), shown(f.units, options.units, f.quantity)
+    x = shown(f.im_units, options.units)
     fig = new_figure(options.size)
     ax = fig.subplots()
     _draw_fit(ax, f, _im_grid(f), x)
     _draw_observed(ax, f, x)
     ax.set_xlabel(measure_label(ds, f.measure, x.units))
-    ax.set_ylabel("probability of exceeding the limit")
+    ax.set_ylabel("probability of collapse" if f.quantity == "collapse" else "probability of exceeding the limit")
     log_axes(ax, options.log, x=True)
     ax.set_ylim(-0.02, 1.02)
     ax.grid(True, which="both" if options.log else "major", linewidth=0.3, alpha=0.5)
     ax.legend(fontsize=7)
+    ax.set_title(_collapse_title(name, f, run) if f.quantity == "collapse" else _title(ds, name, f, run, where, options),
+                 fontsize=9, wrap=True)
+    return fig
+
+
+def _title(ds, name, f, run, where, options):
+    """The title of the fragility of a limit: the response, the limit, where; the run; what is counted."""
+    response = shown(f.units, options.units, f.quantity)
     note = f"; {f.treated_as_exceedance} run(s) not ok counted as exceeding"
     note += f"; {f.censored} record(s) never exceed (censored)" if f.censored else ""
     axis = f" ({options.axis})" if "axis" in ds[f.quantity].dims else ""
-    ax.set_title(f"{name}: fragility, {f.quantity.replace('_', ' ')}{axis} ≥ {response(f.limit):g}{'' if response.units == '1' else ' ' + response.units} at {where or f.location}\n"
-                 f"{run.label}{note}", fontsize=9, wrap=True)
-    return fig
+    return (f"{name}: fragility, {f.quantity.replace('_', ' ')}{axis} ≥ {response(f.limit):g}"
+            f"{'' if response.units == '1' else ' ' + response.units} at {where or f.location}\n{run.label}{note}")
+
+
+def _collapse_title(name, f, run):
+    """The title of the collapse fragility: the records that collapse, those censored; the run."""
+    records = f.capacities.size
+    note = f"; {f.censored} record(s) never collapse (censored at their highest run)" if f.censored else ""
+    return f"{name}: collapse fragility, {f.treated_as_exceedance} of {records} records collapse{note}\n{run.label}"

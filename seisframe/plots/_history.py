@@ -71,13 +71,17 @@ def _run_dims(variable, options):
 
 
 def _ground(ds, index, all_records):
-    """The scaled input of the run(s), m/s^2, with the chosen variant's factor (the dataset keeps variant 0's)."""
+    """The scaled input of the run(s), m/s^2, with the chosen variant's factor (the dataset keeps variant 0's,
+    of an adaptive IDA variant 0's and damping 0's)."""
     if "ground_acceleration" not in ds:
         return None
     records = slice(None) if all_records else [index["record"]]
     ground = ds["ground_acceleration"].isel(scale=index["scale"], record=records).values
-    factor = ds["scale_factor"].isel(scale=index["scale"], record=records).values  # (variant, record)
-    ratio = np.divide(factor[index["variant"]], factor[0], out=np.ones(factor.shape[1]), where=factor[0] != 0)
+    factor = ds["scale_factor"].isel(scale=index["scale"], record=records)
+    by_damping = "damping" in factor.dims  # an adaptive IDA's factors differ by damping too: the dataset keeps damping 0's
+    chosen = factor.isel(variant=index["variant"], **({"damping": index["damping"]} if by_damping else {})).values
+    first = factor.isel(variant=0, **({"damping": 0} if by_damping else {})).values  # (record,)
+    ratio = np.divide(chosen, first, out=np.ones(first.shape), where=first != 0)
     return ground * ratio[:, None]
 
 

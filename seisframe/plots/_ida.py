@@ -95,10 +95,22 @@ def measure_label(ds, name, units):
     name, units : str
         The measure (`seisframe.analysis.MEASURE_NAMES`, not ``auto``) and its units.
     """
+    own = analysis.ida_measure(ds)
+    if own is not None and name in ("ida_intensity", own):
+        return f"{_ida_words(ds, own)} of the run, adaptive IDA ({units})"
     if name == "sa":
         period = analysis.scaling_period(ds)
         return f"target Sa({f'{period:g} s' if period is not None else 'T1'}, 5 %) ({units})"
     return f"{SHORT_NAMES.get(name, name)} ({units})"
+
+
+def _ida_words(ds, measure):
+    """An adaptive IDA's measure in words: ``PGA``, ``Sa(1.7 s, 5 %)`` (``Sa(T1, 5 %)`` where the variants'
+    scaling periods differ)."""
+    if measure != "sa":
+        return SHORT_NAMES.get(measure, measure)
+    periods = np.unique(ds["scale_period"].values) if "scale_period" in ds else np.array([])
+    return f"Sa({f'{periods[0]:.3g} s' if periods.size == 1 else 'T1'}, 5 %)"
 
 
 def curve_selection(ds, options, what):

@@ -121,9 +121,8 @@ def spectrum_data(ds, options):
     SpectrumData
     """
     period, values, units = _spectrum(ds)
-    run = choose_run(ds, ["variant", "scale"], options.choice, what="the spectrum")
-    factor = np.abs(ds["scale_factor"].transpose("variant", "scale", "record").values[
-        run.index["variant"], run.index["scale"]])
+    run = choose_run(ds, [d for d in ds["scale_factor"].dims if d != "record"], options.choice, what="the spectrum")
+    factor = np.abs(ds["scale_factor"].isel(run.index).transpose("record").values)  # an adaptive IDA's: by damping too
     scaled = values * factor[:, None]
     mark, mark_label, level = _mark(ds, run.index)
     target = "target_spectrum" in ds
