@@ -260,12 +260,19 @@ def summary(
     try:
         ds = open_result(result)
         with ds:
-            lines = summarize(ds).lines()
+            lines = summarize(ds).lines() + _ida_lines(ds)
             if csv is not None:
                 lines.append(f"wrote {_write_run_table(ds, csv)}")
     except SeisframeError as error:
         _fail(error)
     typer.echo(f"{result}: " + "\n".join(lines))
+
+
+def _ida_lines(ds):
+    """`summary` of an adaptive IDA: its hunts by variant and damping (`seisframe.analysis.ida_summary`)."""
+    from .analysis import ida_summary_lines
+
+    return ida_summary_lines(ds)
 
 
 def _write_run_table(ds, path):

@@ -265,8 +265,6 @@ def test_a_record_that_never_collapses_has_no_collapse_intensity():
      "give one of factor, pga, sa, ida"),
     ('[analysis]\ncollapse = { drift = 0.1 }\n[scale]\nida = { start = 1.0, step = 1.0, measure = "pga", period = 1.0 }\n',
      "the PGA has no period"),
-    ('[damping]\nzeta = [0.02, 0.05]\n[analysis]\ncollapse = { drift = 0.1 }\n[scale]\nida = { start = 1.0, step = 1.0 }\n',
-     "scale.ida: one damping value at a time"),
     ('[analysis]\ncollapse = { drift = 0.1 }\n[scale]\nida = { start = 1.0, step = -1.0 }\n', "scale.ida.step"),
 ])
 def test_an_ida_that_cannot_hunt_is_one_line(tmp_path, extra, message):

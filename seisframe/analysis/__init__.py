@@ -7,6 +7,7 @@ scipy is imported only when a fragility is fitted or evaluated, or a P695 margin
 from ._fragility import (BETA_SPAN, FLAT, METHODS, Fragility, NotIdentifiedWarning, capacities, collapse_fragility,
                          fit_capacities, fit_stripes, fragility)
 from ._ida import FRACTILES, GRID_POINTS, curve_at, ida_curves, ida_fractiles, stopped_percentile
+from ._ida_summary import COLLAPSE_FRACTILES, ida_summary, ida_summary_lines
 from ._measure import AUTO_MEASURE, MEASURE_NAMES, first_flexible_period, ida_measure, intensity_measure, scaling_period
 from ._p695 import (BETA_RTR_MAX, BETA_STEP, MCE_OVER_DESIGN, QUALITY, SDCS, SSF_DUCTILITIES, SSF_PERIODS,
                     SSF_TABLE_7_1A, SSF_TABLE_7_1B, CollapseMargin, acceptable_acmr, collapse_intensities,
@@ -19,6 +20,7 @@ __all__ = [
     "BETA_SPAN", "FLAT", "METHODS", "Fragility", "NotIdentifiedWarning", "capacities", "fit_capacities", "fit_stripes",
     "fragility", "collapse_fragility",
     "FRACTILES", "GRID_POINTS", "curve_at", "ida_curves", "ida_fractiles", "stopped_percentile",
+    "COLLAPSE_FRACTILES", "ida_summary", "ida_summary_lines",
     "AUTO_MEASURE", "MEASURE_NAMES", "first_flexible_period", "ida_measure", "intensity_measure", "scaling_period",
     "BETA_RTR_MAX", "BETA_STEP", "MCE_OVER_DESIGN", "QUALITY", "SDCS", "SSF_DUCTILITIES", "SSF_PERIODS",
     "SSF_TABLE_7_1A", "SSF_TABLE_7_1B", "CollapseMargin", "acceptable_acmr", "collapse_intensities", "collapse_margin",

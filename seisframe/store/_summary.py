@@ -1,6 +1,7 @@
 """What a result holds, as a library function: axes, run statuses, median peaks over the ok runs."""
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -8,7 +9,7 @@ import xarray as xr
 
 from ..vocabulary import HISTORIES, LAYOUT_DIMS, OK, RUN_DIMS, STATUSES, STRAIN_LIMIT, attributes, peak_names
 
-__all__ = ["Summary", "summarize"]
+__all__ = ["Summary", "summarize", "status_lines", "stop_reason_kind"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,10 @@ class Summary:
     strain : tuple of (float, str, str) or None
         The largest absolute chord strain of the ok runs, where (the run, or the element's member) and
         from what (``runs``: their ``peak_chord_strain``; ``stored shapes``); None without either.
+    stop_reasons : dict of (str, str) to int
+        Runs not ok by (status, the kind of their ``stop_reason``: `stop_reason_kind`).
+    hunted : bool
+        An adaptive IDA (its scale axis each hunt's run index): no medians along it (`peaks` is empty).
     """
 
     header: str
@@ -50,12 +55,13 @@ class Summary:
     marginal: int = 0
     tolerance: float = float("nan")
     strain: tuple | None = None
+    stop_reasons: dict = field(default_factory=dict)
+    hunted: bool = False
 
     def lines(self):
         """The summary as text lines (what ``seisframe summary`` prints)."""
         out = [self.header, "axes: " + ", ".join(f"{k} {v}" for k, v in self.sizes.items())]
-        if self.statuses:
-            out.append("runs: " + ", ".join(f"{n} {s}" for s, n in self.statuses.items()))
+        out += status_lines(self.statuses, self.stop_reasons)
         if self.marginal:
             out.append(f"marginal: {self.marginal} ok runs accepted a Newton residual above the tolerance "
                        f"{self.tolerance:g} of the force level, where Newton stalled (newton_residual says how far)")
@@ -66,12 +72,54 @@ class Summary:
             out.append(f"largest chord strain over the {source}: {value:.3%} ({where}){note}")
         if self.frequencies.size:
             out.append("first frequencies (Hz), variant 0: " + " ".join(f"{f:.4g}" for f in self.frequencies))
+        if self.hunted:
+            out.append("peaks: the scale axis is each hunt's run index, so no medians along it (the IDA block "
+                       "below; ida_curves, summary --csv for every run)")
         for name, table in self.peaks.items():
             units = attributes(name)["units"]
             label = "median over the records of " if "record" in self.sizes else ""
             note = f", {self.left_out} runs not ok left out" if self.left_out else ""
             out += ["", f"{label}{name} ({units}{note}):", table.to_string(float_format=lambda x: f"{x:.4g}")]
         return out
+
+
+def status_lines(statuses, stop_reasons):
+    """The runs of each status kind (every kind of `STATUSES`, 0 where none, when the result has runs),
+    then those not ok by status and kind of stop reason, most first."""
+    if not statuses:
+        return []
+    out = ["runs: " + ", ".join(f"{statuses.get(s, 0)} {s}" for s in STATUSES)]
+    if stop_reasons:
+        out.append("runs not ok, by stop reason:")
+        width = len(str(max(stop_reasons.values())))
+        for (status, reason), n in sorted(stop_reasons.items(), key=lambda item: (-item[1], item[0])):
+            out.append(f"  {n:>{width}} {status}: {reason or '(no reason stored)'}")
+    return out
+
+
+DRIFT_REASON = re.compile(r"^drift ratio \S+ of ")
+"""The start of a collapse's stop reason, with the drift ratio reached (`seisframe.campaign._collapse`):
+the kind of the reason is the same text without it."""
+
+
+def stop_reason_kind(reason) -> str:
+    """What a run's ``stop_reason`` says without its own numbers: ``drift ratio 0.1032 of B-A passed the
+    collapse limit 0.1`` is of the kind ``drift ratio of B-A passed the collapse limit 0.1`` (the pair and
+    the limit kept); every other reason is its own kind."""
+    return DRIFT_REASON.sub("drift ratio of ", str(reason))
+
+
+def _stop_reasons(ds):
+    """Runs not ok by (status, kind of stop reason)."""
+    if "status" not in ds:
+        return {}
+    status = ds["status"].values.astype(str).ravel()
+    reason = ds["stop_reason"].values.astype(str).ravel() if "stop_reason" in ds else np.full(status.shape, "")
+    out = {}
+    for s, r in zip(status[status != OK], reason[status != OK]):
+        key = (str(s), stop_reason_kind(r))
+        out[key] = out.get(key, 0) + 1
+    return out
 
 
 def _statuses(ds):
@@ -127,9 +175,10 @@ def summarize(ds: xr.Dataset) -> Summary:
     header = (f"seisframe {ds.attrs.get('seisframe_version', '?')}, {ds.attrs.get('analysis_type', '?')}, "
               f"{ds.attrs.get('formulation', '')} / {ds.attrs.get('integrator', '')}")
     statuses = _statuses(ds)
+    hunted = "scale" in ds.coords and ds["scale"].attrs.get("kind") == "ida"
     peaks = {}
     for name in (*(n for q in HISTORIES for n in peak_names(q)), "residual_drift_ratio"):
-        if name in ds:
+        if name in ds and not hunted:
             peak = ds[name].where(ds.status.astype(str) == OK) if "status" in ds else ds[name]
             peaks[name] = _peak_table(peak)
     frequencies = ds.frequency.values[0] if "frequency" in ds else np.empty(0)
@@ -144,4 +193,4 @@ def summarize(ds: xr.Dataset) -> Summary:
     sizes = {d: ds.sizes[d] for d in names}
     return Summary(header=header, sizes=sizes, statuses=statuses, frequencies=frequencies, peaks=peaks,
                    left_out=sum(n for s, n in statuses.items() if s != OK), marginal=marginal, tolerance=tolerance,
-                   strain=largest_chord_strain(ds))
+                   strain=largest_chord_strain(ds), stop_reasons=_stop_reasons(ds), hunted=hunted)
