@@ -69,6 +69,8 @@ class Coordinate:
 
 RUN = RUN_DIMS
 WITH_RECORDS = "with `[[records]]`"
+BY_DAMPING_IN_IDA = "; (variant, damping, scale, record) with `[scale] ida` (each damping hunts on its own)"
+"""What the `when` of the scaled inputs' variables adds: their dims in an adaptive IDA."""
 HISTORIES_KEPT = "`[output] histories = true`"
 WITH_TARGET = "`[scale] target`"
 SCALED_TO_SA = "`[scale] sa`"
@@ -120,8 +122,8 @@ def _run_value_rows():
 def _measure_rows():
     rows = []
     for name in MEASURES:
-        rows.append(Row(name, ("variant", "scale", "record"), WITH_RECORDS))
-        rows.append(Row(f"applied_{name}", ("variant", "scale", "record"), WITH_RECORDS))
+        rows.append(Row(name, ("variant", "scale", "record"), WITH_RECORDS + BY_DAMPING_IN_IDA))
+        rows.append(Row(f"applied_{name}", ("variant", "scale", "record"), WITH_RECORDS + BY_DAMPING_IN_IDA))
     return rows
 
 
@@ -151,7 +153,7 @@ DYNAMIC = [
     Row("damping_stiffness", ("variant",)),
     Row("initial_displacement", ("variant", "node", "axis")),
     Row("critical_step", ("variant",), '`integrator = "central-difference"`'),
-    Row("scale_factor", ("variant", "scale", "record"), WITH_RECORDS),
+    Row("scale_factor", ("variant", "scale", "record"), WITH_RECORDS + BY_DAMPING_IN_IDA),
     Row("ida_intensity", RUN, "`[scale] ida`"),
     Row("collapse_intensity", ("variant", "damping", "record"), "`[scale] ida`"),
     *_measure_rows(),

@@ -189,7 +189,8 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "initial_displacement": ("m", "initial displacement (static equilibrium or 0)"),
     "critical_step": ("s", "critical central-difference step"),
     "scale_factor": ("1", "factor applied to the record"),
-    "ground_acceleration": ("m/s^2", "scaled ground acceleration (variant 0's factor)"),
+    "ground_acceleration": ("m/s^2", "scaled ground acceleration (variant 0's factor; of an adaptive IDA, variant 0's "
+                            "and damping 0's)"),
     "spectrum": ("m/s^2", "5 %-damped pseudo-spectral acceleration of the unscaled input"),
     "target_spectrum": ("m/s^2", "target 5 %-damped pseudo-spectral acceleration ([scale] target)"),
     "target_period": ("s", "period of the target spectrum (the file's times [scale] time)"),

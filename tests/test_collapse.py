@@ -294,4 +294,5 @@ def test_a_longer_hunt_of_pga_extends_the_stored_one(tmp_path):
     ds = xr.load_dataset(tmp_path / "ida.nc")
     assert short.computed == 6 and longer.computed == 4 and longer.kept == 6
     np.testing.assert_array_equal(ds.ida_intensity.isel(scale=slice(0, 3)).values, first.ida_intensity.values)
-    np.testing.assert_allclose(ds.ida_intensity.isel(damping=0).values, ds.pga.values, rtol=1e-12)
+    assert ds.pga.dims == ds.ida_intensity.dims  # the hunts' inputs differ by damping
+    np.testing.assert_allclose(ds.ida_intensity.values, ds.pga.values, rtol=1e-12)

@@ -280,9 +280,12 @@ def _intensities(ds, intensity, censored_at, units, words):
 
 def _stored(ds):
     """The adaptive IDA's ``collapse_intensity``, censored where NaN at its record's highest ``ida_intensity``
-    (every run of a record that never collapses is ok)."""
+    (every run of a record that never collapses is ok; NaN, not known, without ``ida_intensity``)."""
     stored = ds["collapse_intensity"].transpose("variant", "damping", "record")
-    censored = ds["ida_intensity"].max("scale").transpose(*stored.dims).where(stored.isnull())
+    if "ida_intensity" in ds:
+        censored = ds["ida_intensity"].max("scale").transpose(*stored.dims).where(stored.isnull())
+    else:  # not known
+        censored = xr.full_like(stored, np.nan)
     censored.attrs = {"units": stored.attrs.get("units", ""),
                       "long_name": "highest intensity run without collapse (censored records)"}
     return stored.assign_coords(censored_at=censored.drop_vars([c for c in censored.coords if c not in censored.dims]))\
@@ -309,7 +312,7 @@ def collapse_intensities(ds, *, drift_limit=None, quantity="peak_drift_ratio", m
       collapse criterion on a result run without ``[analysis] collapse`` (an elastic frame, say).
 
     A record that never collapses is censored: NaN, and coordinate ``censored_at`` the highest intensity
-    it was run at (NaN for the adaptive IDA, which does not store it). A run that is neither ok nor a
+    it was run at (of the adaptive IDA: its highest ``ida_intensity``, every run of it ok). A run that is neither ok nor a
     collapse (diverged, failed) before the record's collapse is refused: its collapse intensity is not
     known.
 
@@ -456,7 +459,7 @@ class CollapseMargin:
     record_to_record : Fragility or None
         The records' own lognormal fit (`fit_capacities`: the moments of ln Sa, or the censored
         likelihood where records did not collapse), method ``ida``; None where records are censored at an
-        unknown level (the adaptive IDA's) or fewer than two collapse.
+        unknown level or fewer than two collapse.
     rounded : bool
         Whether β_TOT was rounded.
     """

@@ -207,9 +207,9 @@ class ProcessingSpec(_Table):
 
 
 class IdaSpec(_Table):
-    """An adaptive IDA (Vamvatsikos & Cornell 2004), per record: hunt up from `start` by growing steps
-    (the k-th step is ``step x (1 + (k - 1) / 2)``) until the first collapse, bisect between the highest
-    non-collapse and the lowest collapse until their gap is below `precision` (relative), then fill the
+    """An adaptive IDA (Vamvatsikos & Cornell 2004), per record, variant and damping: hunt up from `start`
+    by growing steps (the k-th step is ``step x (1 + (k - 1) / 2)``) until the first collapse, bisect
+    between the highest non-collapse and the lowest collapse until their gap is below `precision` (relative), then fill the
     largest gaps below with the runs left, `max_runs` runs in all. measure: the intensity, Sa(period,
     5 %) (period: s, default the variant's first-mode period) or PGA; start and step in its units, m/s^2."""
 
