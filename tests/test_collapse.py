@@ -276,8 +276,6 @@ def test_a_record_that_never_collapses_has_no_collapse_intensity():
      "give one of factor, pga, sa, ida"),
     ('[analysis]\ncollapse = { drift = 0.1 }\n[scale]\nida = { start = 1.0, step = 1.0, measure = "pga", period = 1.0 }\n',
      "the PGA has no period"),
-    ('[damping]\nzeta = [0.02, 0.05]\n[analysis]\ncollapse = { drift = 0.1 }\n[scale]\nida = { start = 1.0, step = 1.0 }\n',
-     "scale.ida: one damping value at a time"),
     ('[analysis]\ncollapse = { drift = 0.1 }\n[scale]\nida = { start = 1.0, step = -1.0 }\n', "scale.ida.step"),
 ])
 def test_an_ida_that_cannot_hunt_is_one_line(tmp_path, extra, message):
@@ -307,4 +305,5 @@ def test_a_longer_hunt_of_pga_extends_the_stored_one(tmp_path):
     ds = xr.load_dataset(tmp_path / "ida.nc")
     assert short.computed == 6 and longer.computed == 4 and longer.kept == 6
     np.testing.assert_array_equal(ds.ida_intensity.isel(scale=slice(0, 3)).values, first.ida_intensity.values)
-    np.testing.assert_allclose(ds.ida_intensity.isel(damping=0).values, ds.pga.values, rtol=1e-12)
+    assert ds.pga.dims == ds.ida_intensity.dims  # the hunts' inputs differ by damping
+    np.testing.assert_allclose(ds.ida_intensity.values, ds.pga.values, rtol=1e-12)

@@ -207,9 +207,9 @@ class ProcessingSpec(_Table):
 
 
 class IdaSpec(_Table):
-    """An adaptive IDA (Vamvatsikos & Cornell 2004), per record: hunt up from `start` by growing steps
-    (the k-th step is ``step x (1 + (k - 1) / 2)``) until the first collapse, bisect between the highest
-    non-collapse and the lowest collapse until their gap is below `precision` (relative), then fill the
+    """An adaptive IDA (Vamvatsikos & Cornell 2004), per record, variant and damping: hunt up from `start`
+    by growing steps (the k-th step is ``step x (1 + (k - 1) / 2)``) until the first collapse, bisect
+    between the highest non-collapse and the lowest collapse until their gap is below `precision` (relative), then fill the
     largest gaps below with the runs left, `max_runs` runs in all. measure: the intensity, Sa(period,
     5 %) (period: s, default the variant's first-mode period) or PGA; start and step in its units, m/s^2."""
 
@@ -505,18 +505,14 @@ class Campaign(_Table):
 
     @model_validator(mode="after")
     def _ida_finds_collapses(self):
-        """`[scale] ida` hunts for collapses: it needs records, `[analysis] collapse`, one damping value."""
+        """`[scale] ida` hunts for collapses: it needs records and `[analysis] collapse` (each damping value
+        hunts on its own)."""
         if self.scale.ida is None:
             return self
         if self.analysis.collapse is None:
             raise ValueError("scale.ida: the hunt looks for collapses; give [analysis] collapse = { drift = ... }")
         if not self.records:
             raise ValueError("scale.ida: an IDA scales records; give [[records]]")
-        damping = self.damping
-        count = 1 if damping is None else len(damping.zeta if damping.zeta is not None else damping.alpha)
-        if count > 1:
-            raise ValueError(f"scale.ida: one damping value at a time (the hunt's intensities differ by damping; "
-                             f"[damping] gives {count})")
         if "scale" in " ".join(self.variants):
             raise ValueError("scale.ida: [variants] may not vary the scale")
         return self
