@@ -86,6 +86,41 @@ def _saved(ds, tmp_path):
     return path
 
 
+HINGED = SHAKEN.replace(
+    '{ from = "A", to = "B", section = "steel", elements = 2 }',
+    '{ from = "A", to = "B", section = "steel", elements = 2, plastic_hinges = { start = "base" } }').replace(
+    "[frame]", "[hinge_laws.base]\nlaw = \"bilinear\"\nyield_moment = 2.5e4\nstiffness = 2.0e8\nhardening = 0.02\n[frame]")
+"""The portal with a kinematic bilinear hinge at its fixed base A, shaken hard enough to yield it."""
+
+
+def test_a_collapsed_run_s_hinges_end_at_its_collapse_too(tmp_path):
+    """The hinges' histories and peaks of a collapsed run are those up to its collapse sample, like its
+    drifts': against the same runs without the limit (whose hinges yield and whose drift runs on)."""
+    def hinged(collapse, name):
+        path = tmp_path / name
+        path.write_text(HINGED.replace("FACTORS", "10.0, 20.0, 40.0").replace("COLLAPSE", collapse))
+        return run_dataset(load_campaign(path))
+
+    free = hinged("", "free.toml")
+    assert (free.status == "ok").all() and float(free.peak_hinge_rotation.max()) > 0.01
+    limit = float(free.peak_drift_ratio.max("drift").sel(scale=20.0).min()) * 0.9
+    ds = hinged(f"collapse = {{ drift = {limit!r} }}", "limited.toml")
+    collapsed = ds.status.values == "collapsed"
+    assert collapsed.any() and not collapsed.all()
+    drift, went_on = np.abs(free.drift_ratio).max("drift"), []
+    for at in zip(*np.nonzero(collapsed)):
+        run = dict(zip(ds.status.dims, at))
+        k = int(np.argmax(drift.isel(run).values > limit))
+        for name in ("hinge_rotation", "hinge_moment"):
+            mine, theirs = ds[name].isel(run).values, free[name].isel(run).values
+            np.testing.assert_array_equal(mine[: k + 1], theirs[: k + 1], err_msg=name)
+            assert np.isnan(mine[k + 1:]).all(), name
+        reached = np.abs(free.hinge_rotation.isel(run).values[: k + 1]).max(axis=0)
+        np.testing.assert_array_equal(ds.peak_hinge_rotation.isel(run).values, reached)
+        went_on.append((reached < free.peak_hinge_rotation.isel(run).values).any())
+    assert any(went_on)  # some free run's hinge rotated further after the collapse sample
+
+
 def test_a_limit_above_every_peak_changes_nothing_but_the_key(free, tmp_path):
     limit = float(free.peak_drift_ratio.max()) * 1.01
     ds = limited(tmp_path, limit)

@@ -18,7 +18,7 @@ import numpy as np
 from ..vocabulary import COLLAPSED, DIVERGED
 from ._outputs import drift_ratios
 
-__all__ = ["Collapse", "find_collapse", "cut_at_collapse", "apply_collapse", "RUNAWAY"]
+__all__ = ["Collapse", "find_collapse", "cut_at_collapse", "apply_collapse", "RUNAWAY", "HINGE_HISTORIES"]
 
 RUNAWAY = "runaway displacement"
 """The kernels' stop reason of a run lost to a runaway displacement (`seisframe.solvers.run_many`)."""
@@ -78,8 +78,15 @@ def find_collapse(rec, model, raw: dict, status, stop_reason, limit: float) -> C
     return Collapse(collapsed=by_drift | runaway, sample=sample, reason=reason.astype(str))
 
 
+HINGE_HISTORIES = ("hinge_rotation", "hinge_moment")
+"""The plastic hinges' records of `run_many` (runs, samples, hinges), cut with the others."""
+
+
 def cut_at_collapse(raw: dict, collapse: Collapse, names):
-    """Set the records `names` of `raw` to NaN after each drift-collapsed run's collapse sample (in place)."""
+    """Set the records `names` of `raw`, and its hinges' (`HINGE_HISTORIES`, where it has them), to NaN
+    after each drift-collapsed run's collapse sample (in place): the hinges' histories and peaks end at
+    the collapse too, not at the end of a motion that ran on past it."""
+    names = [*names, *(name for name in HINGE_HISTORIES if name in raw)]
     for r in np.flatnonzero(collapse.collapsed):
         for name in names:
             raw[name][r, collapse.sample[r] + 1:] = np.nan

@@ -35,6 +35,28 @@ record step                <= 0.1 s               accelerographs sample at 50-20
                            period and T1          levels are read at says nothing there: periods
                                                   in ms, or a prototype's target given at model
                                                   time (its periods are multiplied by [scale] time)?
+hinge ``stiffness``        >= 6EI/L of each       a hinge is a spring in series with its member:
+                           member using it        below the member's 6EI/L the hinge, not the
+                                                  member, sets the elastic flexibility (practice:
+                                                  n 6EI/L, n >= 10): N m/rad given in kN m/rad?
+hinge ``yield_moment``     M_y L/(6EI) in         the member's yield rotation: steel members have
+                           5e-4 .. 0.1 rad        (F_y/E) x 0.37 L/d ~ 0.002-0.05 rad (Lignos &
+                                                  Krawinkler 2011's theta_y); kN m or N mm give
+                                                  x1e-3 or x1e3
+hinge ``theta_p``,         <= 0.5 rad             steel members: theta_p 0.01-0.2, theta_pc
+``theta_pc``                                      0.05-0.3 rad (Lignos & Krawinkler 2011, Lignos
+                                                  et al. 2019): in percent or degrees?
+hinge ``theta_u``          <= 1 rad, and above    theta_u is the total rotation (IMKBilin's Uu):
+                           theta_y + theta_p      below the capping point's, the hinge fails
+                                                  before it caps: the rotation past capping given?
+hinge ``capping``          <= 2 (also from        M_c / M_y is 1.0-1.3 for steel members: the
+                           ``hardening``)         capping moment in N m, or a hardening ratio of
+                                                  the member (its 6EI/L) given for the n-times-
+                                                  stiffer spring?
+hinge ``deterioration``    >= 10                  in units of M_y theta_y (theta_y = M_y / K):
+                                                  Lignos & Krawinkler's Lambda (IMKBilin's
+                                                  LamdaS) is E_t / M_y in rad, 0.1-5: copied
+                                                  without dividing by theta_y?
 =========================  =====================  ==================================================
 
 The record checks are made where the record is read (`seisframe.records.read_record`, bounds
@@ -69,6 +91,12 @@ BOUNDS = {
     "zeta": 0.3,
     "pga_target": 30.0,  # m/s^2
     "sa_target": 100.0,  # m/s^2
+    "hinge_stiffness": 1.0,  # least K / (6EI/L) of a member a hinge law is used by
+    "yield_rotation": (5e-4, 0.1),  # rad: M_y L / (6EI) of those members
+    "rotation": 0.5,  # rad: theta_p, theta_pc
+    "ultimate_rotation": 1.0,  # rad: theta_u
+    "capping": 2.0,  # M_c / M_y
+    "deterioration": 10.0,  # Lambda, in units of M_y theta_y
 }
 """The bounds of the module's table checked on the campaign file, SI (the records' are in `seisframe.records`)."""
 
@@ -117,6 +145,114 @@ def _section_messages(name, section, lengths):
     return out
 
 
+def _hinge_users(campaign):
+    """hinge law name -> [(member label, 6EI/L in N m/rad, L/(6EI) in 1/(N m))] of the members using it."""
+    frame, users = campaign.frame, {name: [] for name in campaign.hinge_laws}
+    for m in frame.members:
+        hinges = m.plastic_hinges
+        laws = {getattr(hinges, end) for end in ("start", "end") if hinges and getattr(hinges, end)}
+        (xa, ya), (xb, yb) = frame.nodes[m.start], frame.nodes[m.end]
+        length, section = math.hypot(xb - xa, yb - ya), campaign.sections[m.section]
+        if length > 0:
+            stiffness = 6.0 * section.E * section.I / length
+            for law in laws:
+                users[law].append((f"{m.start}-{m.end}", stiffness))
+    return users
+
+
+def _shown(values):
+    """A (positive, negative) pair as one number when both agree."""
+    return f"{values[0]:.4g}" if values[0] == values[1] else f"[{values[0]:.4g}, {values[1]:.4g}]"
+
+
+_STEEL = "Lignos & Krawinkler 2011, Lignos et al. 2019"
+
+
+def _member_messages(key, law, users):
+    """A hinge law against the members using it: its stiffness and yield moment, (label, 6EI/L) each."""
+    out = []
+    label, member = max(users, key=lambda u: u[1])
+    if law.stiffness < BOUNDS["hinge_stiffness"] * member:
+        out.append(f"{key}.stiffness = {law.stiffness:.4g} N m/rad is below 6EI/L = {member:.4g} N m/rad of member "
+                   f"{label} ({law.stiffness / member:.2g} x): in series with it the hinge, not the member, sets the "
+                   "elastic flexibility (practice: n 6EI/L with n >= 10): given in kN m/rad?")
+    low, high = BOUNDS["yield_rotation"]
+    rotations = [(m / k, label, m) for label, k in users for m in law.yield_moment]
+    least, most = min(rotations), max(rotations)
+    if least[0] < low:
+        out.append(_yield_message(key, *least, f"below {low:g}", "kN m"))
+    elif most[0] > high:
+        out.append(_yield_message(key, *most, f"above {high:g}", "N mm"))
+    return out
+
+
+def _yield_message(key, rotation, label, moment, beyond, slip):
+    return (f"{key}.yield_moment = {moment:.4g} N m gives member {label} a yield rotation M_y L/(6EI) = {rotation:.3g} "
+            f"rad, {beyond} rad (steel members: (F_y/E) 0.37 L/d, 0.002-0.05 rad): given in {slip}?")
+
+
+def _rotation_messages(key, law):
+    """An imk law's rotations: in degrees or percent, or an ultimate rotation short of the capping point."""
+    out = []
+    for rotation in ("theta_p", "theta_pc", "theta_u"):
+        values = getattr(law, rotation)
+        bound = BOUNDS["ultimate_rotation" if rotation == "theta_u" else "rotation"]
+        if values is not None and max(values) > bound:
+            out.append(f"{key}.{rotation} = {_shown(values)} rad is above {bound:g} rad ({math.degrees(bound):.3g} "
+                       "degrees; steel members: theta_p 0.01-0.2, theta_pc 0.05-0.3, theta_u 0.15-0.4 rad): in percent "
+                       "or degrees?")
+    if law.theta_u is not None:
+        capped = tuple(ty + tp for ty, tp in zip(law.yield_rotation, law.theta_p))
+        if any(tu < c for tu, c in zip(law.theta_u, capped)):
+            out.append(f"{key}.theta_u = {_shown(law.theta_u)} rad is below the capping rotation theta_y + theta_p = "
+                       f"{_shown(capped)} rad: the hinge loses its moment before it caps; theta_u is the total "
+                       "rotation (IMKBilin's Uu): the rotation past the capping point given?")
+    return out
+
+
+def _capping_messages(key, law):
+    """An imk law whose M_c / M_y (given, or from its hardening) no steel member has."""
+    capping = law.capping_ratio
+    if max(capping) <= BOUNDS["capping"]:
+        return []
+    if law.capping is not None:
+        given, slip = f"capping = {_shown(capping)}", "the capping moment in N m?"
+    else:
+        given = (f"hardening = {law.hardening:g} gives M_c / M_y = 1 + hardening K theta_p / M_y = {_shown(capping)}, "
+                 "which")
+        slip = "a hardening ratio of the member (its 6EI/L) given for the stiffer spring?"
+    return [f"{key}.{given} is above {BOUNDS['capping']:g} (M_c / M_y of steel members: 1.0-1.3, {_STEEL}): {slip}"]
+
+
+def _deterioration_messages(key, law):
+    """An imk law whose reference energy is a few yield cycles': Lignos & Krawinkler's Lambda in rad?"""
+    if law.deterioration is None or min(law.deterioration) >= BOUNDS["deterioration"]:
+        return []
+    theta_y, least = law.yield_rotation[0], min(law.deterioration)
+    return [f"{key}.deterioration = {least:.4g} is in units of M_y theta_y (theta_y = M_y / K = {theta_y:.3g} rad), "
+            f"below {BOUNDS['deterioration']:g}: the hinge fails within a few yield cycles; Lignos & Krawinkler's "
+            f"Lambda (IMKBilin's LamdaS) is E_t / M_y in rad: copied without dividing by theta_y ({least:.4g} rad is "
+            f"{least / theta_y:.4g} here)?"]
+
+
+def _hinge_law_messages(name, law, users):
+    """The implausible values of one hinge law (a `seisframe.hinges.HingeLaw`), with its members'."""
+    key = f"hinge_laws.{name}"
+    out = _member_messages(key, law, users) if users else []
+    if law.law == "imk":
+        out += _rotation_messages(key, law) + _capping_messages(key, law) + _deterioration_messages(key, law)
+    return out
+
+
+def _hinge_messages(campaign):
+    """The implausible values of every hinge law of one campaign (one variant)."""
+    users = _hinge_users(campaign)
+    out = []
+    for name, spec in campaign.hinge_laws.items():
+        out += _hinge_law_messages(name, spec.hinge_law(), users[name])
+    return out
+
+
 def implausible_values(campaign) -> list:
     """The implausible values of one validated campaign (one variant), one message each.
 
@@ -156,6 +292,7 @@ def implausible_values(campaign) -> list:
             if z > BOUNDS["zeta"]:
                 out.append(f"damping.zeta[{i}] = {z:g} is above {BOUNDS['zeta']:g}: structures have 0.005-0.1, added "
                            f"dampers up to ~0.3: a percentage ({z:g} % is {z / 100:g})?")
+    out += _hinge_messages(campaign)
     scale = campaign.scale
     for kind, bound in (("pga", BOUNDS["pga_target"]), ("sa", BOUNDS["sa_target"])):
         for i, v in enumerate(getattr(scale, kind) or []):
