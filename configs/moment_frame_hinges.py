@@ -44,8 +44,8 @@ Sources
   ``deterioration`` is in units of M_y theta_y with theta_y = M_y/K_s: Lambda / theta_y,s.
 
 Where the hinges are: the frame is weak-column strong-beam. A W21x44 beam yields at 1.17 x 593 =
-694 kN m; the columns at a joint cap at most 1.3 x (195 + 234) = 557 kN m (floor 1), 642 kN m
-(floor 2), 338 kN m (roof), so by the joint's equilibrium (beam moment = sum of the column moments)
+694 kN m; the columns at a joint cap at 195 + 245 = 440 kN m (floor 1), 245 + 289 = 534 kN m (floor
+2), 289 kN m (roof), so by the joint's equilibrium (the beam's end moment is the sum of the columns')
 the beams never yield: every column end gets a hinge (a law per storey: each storey's columns carry
 their own axial load ratio), the beams none (seisframe needs one member at a joint without a hinge:
 the beams are that member). The beam law is printed too, for a frame with stronger columns.

@@ -49,6 +49,13 @@ A = 5.0e-3
 I = 5.0e-5
 rho = 7850.0
 
+# [hinge_laws.base]        # optional: the moment-rotation law of a plastic hinge, named like a section
+# law = "bilinear"          # elastic-plastic | bilinear (OpenSees Steel01) | imk (OpenSees IMKBilin)
+# yield_moment = 1.6e5      # M_y, N m (a steel section of this size: Z F_y ~ 4.7e-4 m^3 x 355 MPa)
+# stiffness = 2.05e8        # K, N m/rad: a spring in series with the member: n 6EI/L, n = 10 (here 6EI/L = 2.05e7)
+# hardening = 0.02          # post-yield / elastic stiffness (bilinear); imk takes theta_p, theta_pc, capping...
+# and in a member's table: plastic_hinges = { start = "base" }   # a hinge at its `from` end (`end` = its `to`)
+
 [frame]
 nodes = { A = [0.0, 0.0], B = [0.0, 3.0], C = [4.0, 3.0], D = [4.0, 0.0] }   # name = [x, y], m (required)
 members = [                 # straight members, each meshed into `elements` equal elements (default 1)

@@ -249,6 +249,61 @@ def test_an_implausible_value_warns_once_naming_it(tmp_path, name):
     assert all(w.filename == str(path) for w in caught)
 
 
+HINGED = _mutate('"sections.steel.I" = [5.0e-5, 1.0e-4]\n', "", _mutate(
+    '{ from = "A", to = "B", section = "steel", elements = 2 }',
+    '{ from = "A", to = "B", section = "steel", elements = 2, plastic_hinges = { start = "column" } }')).replace(
+    "[frame]", """[hinge_laws.column]
+law = "imk"
+yield_moment = 5.0e4
+stiffness = 2.05e8
+capping = 1.1
+theta_p = 0.03
+theta_pc = 0.1
+theta_u = 0.2
+residual = 0.4
+deterioration = 800.0
+[frame]""")
+"""The portal with an IMK hinge at its fixed base: column A-B's 6EI/L = 2.05e7 N m/rad, so a stiffness
+10 x that, a yield rotation M_y L/(6EI) = 2.4e-3 rad, Lignos & Krawinkler's rotations."""
+
+HINGE_IMPLAUSIBLE = {
+    "stiffness in kN m/rad": (("stiffness = 2.05e8", "stiffness = 2.05e5"), "hinge_laws.column.stiffness = 2.05e+05",
+                              "kN m/rad"),
+    "yield moment in kN m": (("yield_moment = 5.0e4", "yield_moment = 50.0"), "hinge_laws.column.yield_moment = 50 N m",
+                             "kN m"),
+    "yield moment in N mm": (("yield_moment = 5.0e4", "yield_moment = 5.0e7"),
+                             "hinge_laws.column.yield_moment = 5e+07 N m", "N mm"),
+    "theta_p in percent": (("theta_p = 0.03", "theta_p = 3.0"), "hinge_laws.column.theta_p = 3 rad", "percent"),
+    "theta_pc in degrees": (("theta_pc = 0.1", "theta_pc = 5.7"), "hinge_laws.column.theta_pc = 5.7 rad", "degrees"),
+    "theta_u in degrees": (("theta_u = 0.2", "theta_u = 11.5"), "hinge_laws.column.theta_u = 11.5 rad", "degrees"),
+    "theta_u past capping": (("theta_u = 0.2", "theta_u = 0.02"), "hinge_laws.column.theta_u = 0.02 rad is below",
+                             "past the capping point"),
+    "capping in N m": (("capping = 1.1", "capping = 5.5e4"), "hinge_laws.column.capping = 5.5e+04", "in N m"),
+    "hardening of the member": (("capping = 1.1", "hardening = 0.03"), "hinge_laws.column.hardening = 0.03 gives",
+                                "hardening ratio of the member"),
+    "Lambda in rad": (("deterioration = 800.0", "deterioration = 0.72"), "hinge_laws.column.deterioration = 0.72",
+                      "dividing by theta_y"),
+}
+
+
+def test_a_plausible_hinge_raises_no_warning(tmp_path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleValueWarning)
+        load_campaign(write(tmp_path, HINGED))
+
+
+@pytest.mark.parametrize("name", list(HINGE_IMPLAUSIBLE))
+def test_an_implausible_hinge_value_warns_once_naming_it(tmp_path, name):
+    """Each slip in a hinge law: one warning line naming the key, its value and the likely slip."""
+    (old, new), value, slip = HINGE_IMPLAUSIBLE[name]
+    path = write(tmp_path, _mutate(old, new, HINGED))
+    with pytest.warns(ImplausibleValueWarning) as caught:
+        load_campaign(path)
+    messages = [str(w.message) for w in caught if w.category is ImplausibleValueWarning]
+    named = [m for m in messages if m.startswith(value)]
+    assert len(named) == 1 and slip in named[0] and "\n" not in named[0], messages
+
+
 def _text_record(tmp_path, factor, step=None):
     """El Centro as a two-column text file, its samples (in g) times `factor`."""
     record = read_record(RECORD)

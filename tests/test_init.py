@@ -5,6 +5,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
 import xarray as xr
 from campaigns import run_cli
 
@@ -90,3 +91,30 @@ def test_the_varied_inertia_is_the_beam_s_alone(tmp_path):
     others = {m["section"] for m in campaign["frame"]["members"]} - {section}
     assert others and all(nodes[m["from"]][0] == nodes[m["to"]][0] for m in campaign["frame"]["members"]
                           if m["section"] in others)  # the columns: vertical, their own section
+
+
+def test_the_commented_hinge_example_is_a_plausible_campaign(tmp_path):
+    """Uncommented, and named on column A-B's `from` end as its comment says, the hinge example makes
+    a valid campaign that raises no implausible-value warning, and its 6EI/L is the column's."""
+    import warnings
+
+    from seisframe.config import ImplausibleValueWarning, load_campaign
+
+    target = tmp_path / "c.toml"
+    assert run_cli("init", target).exit_code == 0
+    lines = target.read_text().splitlines()
+    first = lines.index(next(line for line in lines if line.startswith("# [hinge_laws.base]")))
+    example = [line[2:] for line in lines[first:first + 5]]
+    assert example[0].startswith("[hinge_laws.base]") and example[-1].startswith("hardening")
+    text = "\n".join(lines[:first] + example + lines[first + 5:]) + "\n"
+    column = '{ from = "A", to = "B", section = "column", elements = 4 }'
+    assert column in text
+    text = text.replace(column, column[:-2] + ', plastic_hinges = { start = "base" } }')
+    target.write_text(text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleValueWarning)
+        cf = load_campaign(target)
+    law, section = cf.campaign.hinge_laws["base"], cf.campaign.sections["column"]
+    member = 6 * section.E * section.I / 3.0
+    assert f"6EI/L = {member:.3g}".replace("e+0", "e") in text and law.stiffness == pytest.approx(10 * member)
+    assert cf.campaign.frame.members[0].plastic_hinges.start == "base"
