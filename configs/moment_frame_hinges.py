@@ -228,8 +228,7 @@ def hinge_laws():
                                    f"W10x33 columns of storey {storey}, P_g/P_y = {ratio:.4f}: Lignos et al. (2019)")
     backbone = lignos_krawinkler_2011("W21X44", BAY / 2, BAY / 2)
     out["beam"] = (spring(backbone, "W21X44", BAY), backbone,
-                   "W21x44 beams (d = 20.7 in < 21 in): Lignos & Krawinkler (2011), other-than-RBS; used by no "
-                   "member (the beams cannot yield, see configs/moment_frame_hinges.py)")
+                   "W21x44 beams, d < 21 in: Lignos & Krawinkler (2011), other-than-RBS; unused: they cannot yield")
     return out
 
 

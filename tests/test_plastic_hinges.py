@@ -364,6 +364,7 @@ quantities = ["displacement"]
 
 
 @pytest.mark.parametrize("formulation", ["ancf", "linear"])
+@pytest.mark.filterwarnings("ignore::seisframe.config.ImplausibleValueWarning")  # the SDOF: a soft hinge, on purpose
 def test_a_campaign_stores_the_hinges_histories_peaks_and_energy(tmp_path, formulation):
     ds = _run(_sdof_campaign(tmp_path, f'formulation = "{formulation}"'), check=True)
     assert list(ds.plastic_hinge.values) == ["A-B:start"]

@@ -175,7 +175,8 @@ def _member_messages(key, law, users):
     if law.stiffness < BOUNDS["hinge_stiffness"] * member:
         out.append(f"{key}.stiffness = {law.stiffness:.4g} N m/rad is below 6EI/L = {member:.4g} N m/rad of member "
                    f"{label} ({law.stiffness / member:.2g} x): in series with it the hinge, not the member, sets the "
-                   "elastic flexibility (practice: n 6EI/L with n >= 10): given in kN m/rad?")
+                   "elastic flexibility (practice: n 6EI/L with n >= 10): given in kN m/rad, or a soft hinge on "
+                   "purpose?")
     low, high = BOUNDS["yield_rotation"]
     rotations = [(m / k, label, m) for label, k in users for m in law.yield_moment]
     least, most = min(rotations), max(rotations)
