@@ -109,7 +109,8 @@ def test_a_collapsed_run_s_hinges_end_at_its_collapse_too(tmp_path):
     drifts': against the same runs without the limit (whose hinges yield and whose drift runs on)."""
     def hinged(collapse, name):
         path = tmp_path / name
-        path.write_text(HINGED.replace("FACTORS", "10.0, 20.0, 40.0").replace("COLLAPSE", collapse))
+        path.write_text(HINGED.replace("FACTORS", "10.0, 20.0, 40.0").replace("COLLAPSE", collapse)
+                        .replace("FORMULATION", "linear"))
         return run_dataset(load_campaign(path))
 
     free = hinged("", "free.toml")
