@@ -17,8 +17,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from .vocabulary import (DIAGNOSTICS, HISTORIES, MEASURES, QUANTITIES, RUN_DIMS, RUN_VALUES, attributes, history_dims,
-                         peak_names)
+from .vocabulary import (DIAGNOSTICS, HISTORIES, MEASURES, PUSHOVER_PROPERTIES, QUANTITIES, RUN_DIMS, RUN_VALUES,
+                         attributes, history_dims, peak_names)
 
 __all__ = [
     "Row", "Coordinate", "ASKED_BY", "MODES", "DYNAMIC", "STATIC", "PUSHOVER", "MODAL", "COORDINATES", "ATTRIBUTES", "DOCS", "generated",
@@ -181,6 +181,7 @@ PUSHOVER = [
         vocabulary="pushover_hinge_moment"),
     Row("displacement", ("variant", "node", "axis"), vocabulary="pushover_displacement"),
     Row("reached_steps", ("variant",)),
+    *(Row(name, ("variant",)) for name in PUSHOVER_PROPERTIES),
     *MODES,
 ]
 """The variables of a pushover result (``[analysis] type = "pushover"``)."""

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "RUN_DIMS", "LAYOUT_DIMS", "STATUSES", "OK", "DIVERGED", "FAILED", "COLLAPSED", "KEEPS_PEAKS", "Quantity", "QUANTITIES", "OUTPUTS", "HISTORIES",
-    "HISTORY_QUANTITIES", "HINGE_HISTORIES", "RUN_VALUES", "MEMBER_ENDS", "FORCE_COMPONENTS", "FORCE_UNITS", "SCALE_KINDS", "DIAGNOSTICS", "STRAIN_LIMIT", "peak_name", "peak_names", "peak_of", "history_dims", "Measure", "MEASURES", "VARIABLES", "attributes",
+    "HISTORY_QUANTITIES", "HINGE_HISTORIES", "RUN_VALUES", "MEMBER_ENDS", "FORCE_COMPONENTS", "FORCE_UNITS", "SCALE_KINDS", "DIAGNOSTICS", "STRAIN_LIMIT", "peak_name", "peak_names", "peak_of", "history_dims", "Measure", "MEASURES", "PUSHOVER_PROPERTIES", "VARIABLES", "attributes",
 ]
 
 RUN_DIMS = ("variant", "damping", "scale", "record")
@@ -170,6 +170,12 @@ MEASURES = {
     "cav": Measure("cav", "m/s", "cumulative absolute velocity of the scaled input", 1),
 }
 
+PUSHOVER_PROPERTIES = ("max_base_shear", "effective_yield_displacement", "ultimate_displacement",
+                       "ultimate_base_shear", "ultimate_censored", "period_based_ductility", "overstrength", "c0",
+                       "effective_yield_period", "code_period", "design_base_shear")
+"""The FEMA P695 properties of a pushover curve a pushover result stores on ``variant``
+(`seisframe.analysis.pushover_properties`), in order."""
+
 VARIABLES = {  # name: (units, long name) of every other variable of a result
     "frequency": ("Hz", "natural frequency about the initial state (0: rigid-body mode)"),
     "natural_period": ("s", "natural period about the initial state (NaN: rigid-body mode)"),
@@ -220,6 +226,26 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "reached_steps": ("1", "pushover: displacement increments converged (steps: the target drift was reached)"),
     "pushover_hinge_rotation": ("rad", "pushover: plastic rotation of the plastic hinge, theta - M/K_e"),
     "pushover_hinge_moment": ("N m", "pushover: moment of the plastic hinge, on the member end, counter-clockwise"),
+    "max_base_shear": ("N", "pushover: V_max, the largest base shear of the curve (FEMA P695 section 6.3)"),
+    "effective_yield_displacement": ("m", "pushover: effective yield roof displacement delta_y,eff = C0 (V_max / W) "
+                                     "(g / 4 pi^2) max(T, T1)^2 (FEMA P695 eq. 6-7; W / g the participating mass "
+                                     "along x)"),
+    "ultimate_displacement": ("m", "pushover: ultimate roof displacement delta_u, where the base shear first drops to "
+                              "0.8 V_max after V_max, linear between the steps (FEMA P695 section 6.3); the last "
+                              "point of the curve where it never does (ultimate_censored)"),
+    "ultimate_base_shear": ("N", "pushover: the base shear at delta_u (0.8 V_max, or the last point's)"),
+    "ultimate_censored": ("1", "pushover: the curve never drops to 0.8 V_max: delta_u is its last point, mu_T a "
+                          "lower bound"),
+    "period_based_ductility": ("1", "pushover: period-based ductility mu_T = delta_u / delta_y,eff (FEMA P695 eq. "
+                               "6-6)"),
+    "overstrength": ("1", "pushover: overstrength Omega = V_max / V, V the design base shear (FEMA P695 eq. 6-5); "
+                     "NaN without [analysis] design_base_shear"),
+    "c0": ("1", "pushover: C0 = phi_1,r Gamma_1 of the fundamental lateral mode (the one of largest effective modal "
+           "mass along x) at the control node (FEMA P695 eq. 6-8)"),
+    "effective_yield_period": ("s", "pushover: max(T, T1), the period of delta_y,eff (T: code_period, or T1 the "
+                               "fundamental lateral mode's period)"),
+    "code_period": ("s", "pushover: the code period T = C_u T_a of [analysis] code_period (NaN: not given, T1 used)"),
+    "design_base_shear": ("N", "pushover: the design base shear V of [analysis] design_base_shear (NaN: not given)"),
     "dissipated_energy": ("J", "work done on the plastic hinges over the run, the sum over them of the integral of "
                           "M dtheta (the energy they dissipated, and the elastic energy they hold at the end); "
                           "NaN where the run is not ok"),

@@ -1,6 +1,7 @@
 """Analyses of a result dataset for notebooks and reports: intensity measures, IDA curves and their
-fractiles, lognormal fragility functions, tables of peaks, the FEMA P695 collapse margin. Each takes the dataset as
-``xarray.open_dataset`` gives it and returns xarray or pandas objects (the plots only draw them).
+fractiles, lognormal fragility functions, tables of peaks, the FEMA P695 collapse margin and the
+pushover's properties. Each takes the dataset as ``xarray.open_dataset`` gives it and returns xarray or
+pandas objects (the plots only draw them).
 
 scipy is imported only when a fragility is fitted or evaluated, or a P695 margin computed.
 """
@@ -12,6 +13,8 @@ from ._p695 import (BETA_RTR_MAX, BETA_STEP, MCE_OVER_DESIGN, QUALITY, SDCS, SSF
                     SSF_TABLE_7_1A, SSF_TABLE_7_1B, CollapseMargin, acceptable_acmr, collapse_intensities,
                     collapse_margin, mce_demand, median_collapse_intensity, record_to_record_dispersion,
                     spectral_shape_factor, total_dispersion)
+from ._pushover import (PUSHOVER_PROPERTIES, ULTIMATE_FRACTION, PushoverProperties, fundamental_lateral_mode,
+                        missing_properties, properties_dataset, pushover_point, pushover_properties, ultimate_point)
 from ._select import at_location, peak_variable, select_runs
 from ._table import peak_table, run_table
 
@@ -24,6 +27,9 @@ __all__ = [
     "SSF_TABLE_7_1A", "SSF_TABLE_7_1B", "CollapseMargin", "acceptable_acmr", "collapse_intensities", "collapse_margin",
     "mce_demand", "median_collapse_intensity", "record_to_record_dispersion", "spectral_shape_factor",
     "total_dispersion",
+    "PUSHOVER_PROPERTIES", "ULTIMATE_FRACTION", "PushoverProperties", "fundamental_lateral_mode", "missing_properties",
+    "properties_dataset",
+    "pushover_point", "pushover_properties", "ultimate_point",
     "at_location", "peak_variable", "select_runs",
     "peak_table", "run_table",
 ]

@@ -275,7 +275,7 @@ class DynamicPlan:
         return status, peaks, diagnostics
 
 
-PUSHOVER_KEYS = ("control", "target_drift", "pattern", "steps")
+PUSHOVER_KEYS = ("control", "target_drift", "pattern", "steps", "code_period", "design_base_shear")
 """The ``[analysis]`` keys of a pushover alone."""
 
 

@@ -11,17 +11,22 @@ The pattern (``[analysis] pattern``), forces on the free coordinates at load fac
 The base shear is ``λ ιᵀP``, the pattern's horizontal resultant times λ: by the frame's horizontal
 equilibrium, minus the change of the supports' horizontal reactions from the static state, positive
 in the push direction.
+
+Beside the curve each variant's FEMA P695 properties are stored (`seisframe.analysis.pushover_point`:
+V_max, δ_y,eff, δ_u, μ_T, Ω), C0 from the fundamental lateral mode's shape at the control node (on the
+full mesh, kept or not).
 """
 import warnings
 
 import numpy as np
 
 from .._errors import SeisframeError, SeisframeWarning
+from ..analysis import fundamental_lateral_mode, missing_properties, properties_dataset, pushover_point
 from ..solvers import make_system
 from ..solvers._pushover import pushover_solve
 from ..store import PushoverResult
 from ._plan import frame_info, same_nodes
-from ._variants import at_nodes, prepare_variant
+from ._variants import at_nodes, mode_shapes, prepare_variant
 
 __all__ = ["run_pushover", "load_pattern", "control_height"]
 
@@ -99,15 +104,38 @@ def run_pushover(campaign_file) -> PushoverResult:
                 f"analysis: the push stopped at step {curve.reached} of {cv.analysis.steps} (Newton failed even "
                 "with halved increments: a mechanism or a peak); the curve beyond is NaN"))
     lateral = [v.model.ground_direction for v in variants]
+    info = frame_info(campaign_file, variants, nodes)
     shear = np.array([c.load_factor * (ix @ p) for (c, p, _), ix in zip(pushes, lateral)])
     hinges = list(model.hinge_names)
     plastic = [c.hinge_theta - c.hinge_moment / v.model.hinge_parameters[:, 0] for (c, _, _), v in zip(pushes, variants)]
     return PushoverResult(
-        frame=frame_info(campaign_file, variants, nodes), control=control,
+        frame=info, control=control,
         roof_displacement=np.array([c.control for c, _, _ in pushes]), base_shear=shear,
         load_factor=np.array([c.load_factor for c, _, _ in pushes]),
         roof_drift=np.array([c.control / h for c, _, h in pushes]), hinges=hinges,
         hinge_rotation=np.array(plastic) if hinges else None,
         hinge_moment=np.array([c.hinge_moment for c, _, _ in pushes]) if hinges else None,
         displacement=np.array([at_nodes(v.model, nodes, c.displacement) for (c, _, _), v in zip(pushes, variants)]),
-        reached_steps=np.array([c.reached for c, _, _ in pushes]))
+        reached_steps=np.array([c.reached for c, _, _ in pushes]),
+        properties=_properties(campaign_file, variants, info, np.array([c.control for c, _, _ in pushes]), shear))
+
+
+def _properties(campaign_file, variants, info, roof, shear):
+    """Each variant's P695 properties (`seisframe.analysis.pushover_point`) as a dataset on variant; NaN,
+    with a warning, for a curve with no positive base shear."""
+    control = campaign_file.campaign.analysis.control
+    found = []
+    for k, (cv, variant) in enumerate(zip(campaign_file.variants, variants)):
+        mode = fundamental_lateral_mode(info.effective_mass[k, :, 0])
+        phi = mode_shapes(variant, variant.model, [control], cv.analysis.modes)[mode, 0, 0]
+        a = cv.analysis
+        if not np.any(np.isfinite(shear[k][1:]) & (shear[k][1:] > 0)):
+            warnings.warn(SeisframeWarning(f"analysis: variant {k}'s pushover curve has no positive base shear: its "
+                                           "V_max, yield point and ductility are NaN"))
+            found.append(missing_properties(a.code_period, a.design_base_shear))
+            continue
+        found.append(pushover_point(roof[k], shear[k], c0=phi * info.participation_factor[k, mode, 0],
+                                    mass=float(info.participating_mass[k, 0]),
+                                    first_period=1.0 / float(info.frequency[k, mode]), code_period=a.code_period,
+                                    design_base_shear=a.design_base_shear))
+    return properties_dataset(found, np.arange(len(variants)))

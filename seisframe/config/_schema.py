@@ -311,6 +311,8 @@ class AnalysisSpec(_Table):
     target_drift: float | None = Field(default=None, gt=0, allow_inf_nan=False)  # pushover: roof drift ratio, 1
     pattern: Literal["uniform", "mode"] | dict[str, float] = "uniform"  # pushover: the lateral forces
     steps: int = Field(default=100, ge=1)  # pushover: displacement increments
+    code_period: float | None = Field(default=None, gt=0, allow_inf_nan=False)  # pushover: T = C_u T_a, s (P695 6-7)
+    design_base_shear: float | None = Field(default=None, gt=0, allow_inf_nan=False)  # pushover: V of Omega, N
 
     @model_validator(mode="after")
     def _pushover_keys(self):

@@ -150,6 +150,9 @@ def _pushover(ds, result: PushoverResult) -> xr.Dataset:
         ds["hinge_rotation"] = ((*curve, "plastic_hinge"), result.hinge_rotation,
                                 attributes("pushover_hinge_rotation"))
         ds["hinge_moment"] = ((*curve, "plastic_hinge"), result.hinge_moment, attributes("pushover_hinge_moment"))
+    if result.properties is not None:
+        for name, variable in result.properties.data_vars.items():
+            ds[name] = (variable.dims, variable.values, dict(variable.attrs))
     return ds
 
 

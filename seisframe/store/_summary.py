@@ -8,7 +8,7 @@ import xarray as xr
 
 from ..vocabulary import HISTORIES, LAYOUT_DIMS, OK, RUN_DIMS, STATUSES, STRAIN_LIMIT, attributes, peak_names
 
-__all__ = ["Summary", "summarize"]
+__all__ = ["Summary", "summarize", "pushover_lines"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,8 @@ class Summary:
     strain : tuple of (float, str, str) or None
         The largest absolute chord strain of the ok runs, where (the run, or the element's member) and
         from what (``runs``: their ``peak_chord_strain``; ``stored shapes``); None without either.
+    pushover : tuple of str
+        A pushover result's FEMA P695 properties, one line a variant (`pushover_lines`); empty otherwise.
     """
 
     header: str
@@ -50,6 +52,7 @@ class Summary:
     marginal: int = 0
     tolerance: float = float("nan")
     strain: tuple | None = None
+    pushover: tuple = ()
 
     def lines(self):
         """The summary as text lines (what ``seisframe summary`` prints)."""
@@ -71,7 +74,29 @@ class Summary:
             label = "median over the records of " if "record" in self.sizes else ""
             note = f", {self.left_out} runs not ok left out" if self.left_out else ""
             out += ["", f"{label}{name} ({units}{note}):", table.to_string(float_format=lambda x: f"{x:.4g}")]
+        if self.pushover:
+            out += ["", *self.pushover]
         return out
+
+
+def pushover_lines(ds) -> tuple:
+    """A pushover result's stored FEMA P695 properties (`seisframe.analysis.pushover_properties`), a
+    line a variant: V_max, δ_y,eff, δ_u (censored or not), μ_T, Ω; empty for another result."""
+    if "max_base_shear" not in ds or "step" not in ds.dims:
+        return ()
+    out = ["pushover (FEMA P695 §6.3; δ: roof displacement of node "
+           f"{ds.attrs.get('control', '?')}):"]
+    for v in range(ds.sizes["variant"]):
+        p = ds.isel(variant=v)
+        ultimate = "last point, never 0.8 V_max: μ_T ≥" if bool(p["ultimate_censored"]) else "at 0.8 V_max: μ_T ="
+        omega = float(p["overstrength"])
+        out.append(f"  variant {int(ds['variant'].values[v])}: V_max {float(p['max_base_shear']):.4g} N, "
+                   f"C0 {float(p['c0']):.4g}, max(T, T1) {float(p['effective_yield_period']):.4g} s, "
+                   f"δ_y,eff {float(p['effective_yield_displacement']):.4g} m, "
+                   f"δ_u {float(p['ultimate_displacement']):.4g} m ({ultimate} "
+                   f"{float(p['period_based_ductility']):.4g}), "
+                   + (f"Ω {omega:.4g}" if np.isfinite(omega) else "Ω: no design_base_shear"))
+    return tuple(out)
 
 
 def _statuses(ds):
@@ -144,4 +169,4 @@ def summarize(ds: xr.Dataset) -> Summary:
     sizes = {d: ds.sizes[d] for d in names}
     return Summary(header=header, sizes=sizes, statuses=statuses, frequencies=frequencies, peaks=peaks,
                    left_out=sum(n for s, n in statuses.items() if s != OK), marginal=marginal, tolerance=tolerance,
-                   strain=largest_chord_strain(ds))
+                   strain=largest_chord_strain(ds), pushover=pushover_lines(ds))

@@ -216,6 +216,9 @@ class PushoverResult:
         The displacement at the last converged step, m.
     reached_steps : ndarray (variant,)
         The increments converged (the number of steps when the push reached its target drift).
+    properties : xarray.Dataset or None
+        The FEMA P695 properties of each curve on ``variant`` (`seisframe.analysis.pushover_properties`:
+        V_max, δ_y,eff, δ_u, μ_T, Ω...), stored beside the curve; None: not computed.
     """
 
     frame: FrameInfo
@@ -229,6 +232,7 @@ class PushoverResult:
     hinge_moment: np.ndarray | None
     displacement: np.ndarray
     reached_steps: np.ndarray
+    properties: object = None
 
 
 @dataclass(frozen=True)
