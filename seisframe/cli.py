@@ -285,7 +285,7 @@ def _write_run_table(ds, path):
 @app.command()
 def plot(
     result: Path = typer.Argument(..., help="A result file written by seisframe run."),
-    kind: str = typer.Argument(..., help="history | ida | fragility | spectrum | shape | modes | pushover | animate."),
+    kind: str = typer.Argument(..., help="history | ida | fragility | spectrum | shape | modes | pushover | collapse | animate."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="The figure, .png, .svg or .pdf by its name; animate: .gif or .mp4 (default: <result stem>-<kind>.png, .gif, beside it)."),
     quantity: str = typer.Option("displacement", "--quantity", help="history, ida, fragility: displacement | velocity | acceleration | reaction (ida, fragility: any peak_* of the result)."),
     node: Optional[str] = typer.Option(None, "--node", help="history, ida, fragility: the node (default: the largest peak)."),
@@ -312,9 +312,17 @@ def plot(
     size: str = typer.Option("960x640", "--size", help="The PNG's WIDTHxHEIGHT, pixels."),
     units: str = typer.Option("si", "--units", help="si (the result's units) | g: accelerations in g (history, spectrum, ida, fragility). Drift ratios are drawn in %."),
     log: bool = typer.Option(False, "--log", help="ida: logarithmic axes; fragility: a logarithmic intensity-measure axis."),
+    period: Optional[float] = typer.Option(None, "--period", help="collapse: T, s, of S_MT and the SSF (default: the result's scaling period), as margin's --period."),
+    ductility: Optional[float] = typer.Option(None, "--ductility", help="collapse: the period-based ductility mu_T (or --pushover)."),
+    pushover: Optional[Path] = typer.Option(None, "--pushover", help="collapse: a pushover result whose stored mu_T is used without --ductility."),
+    smt: Optional[float] = typer.Option(None, "--smt", help="collapse: S_MT, m/s^2 (default: the result's target spectrum at T times --target-multiple)."),
+    target_multiple: float = typer.Option(1.5, "--target-multiple", help="collapse: S_MT over the target's Sa (1.5: a design spectrum, 1: an MCE one)."),
+    sdc: str = typer.Option("Dmax", "--sdc", help="collapse: the seismic design category (Dmax: SSF Table 7-1b; B, C, Dmin: 7-1a)."),
+    quality: str = typer.Option("B,B,B", "--quality", help="collapse: the ratings A-D of the design requirements, test data and model."),
+    drift_limit: Optional[float] = typer.Option(None, "--drift-limit", help="collapse: collapse where the largest peak drift ratio reaches this (default: the runs' status, or the adaptive IDA's collapse_intensity)."),
     quiet: bool = typer.Option(False, "-q", "--quiet", help="No progress bar or log lines (animate: the frames drawn)."),
 ):
-    """Plot a result: a response history, IDA curves, a fragility curve, the records' spectra, the deformed shape, the mode shapes, the pushover curve, or an animation of a run."""
+    """Plot a result: a response history, IDA curves, a fragility curve, the records' spectra, the deformed shape, the mode shapes, the pushover curve, the collapse fragility with the FEMA P695 margin, or an animation of a run."""
     from .plots import Choice, PlotOptions, parse_size, parse_times, plot_result
 
     progress = _RunProgress(quiet, unit="frame")
@@ -323,7 +331,9 @@ def plot(
             quantity=quantity, node=node, support=support, drift=drift, axis=axis, all_records=all_records, time=time,
             times=parse_times(times), frames=frames, dynamic=dynamic, trace=trace, every=every, fps=fps,
             choice=Choice(variant=variant, damping=damping, scale=scale, record=record), magnify=magnify,
-            count=count, size=parse_size(size), measure=measure, limit=limit, method=method, units=units, log=log)
+            count=count, size=parse_size(size), measure=measure, limit=limit, method=method, units=units, log=log,
+            period=period, ductility=ductility, pushover=pushover, smt=smt, target_multiple=target_multiple, sdc=sdc,
+            quality=quality, drift_limit=drift_limit)
         written = plot_result(result, kind, output, options, progress=progress)
     except SeisframeError as error:
         progress.close()
@@ -409,7 +419,8 @@ def _departure_line(d):
 def margin(
     result: Path = typer.Argument(..., help="An IDA result file written by seisframe run (scaled to Sa)."),
     period: float = typer.Option(..., "--period", help="T, s, of S_MT and the SSF: FEMA P695 takes the code period Cu Ta, not the analytical T1."),
-    ductility: float = typer.Option(..., "--ductility", help="The period-based ductility mu_T of the pushover (P695 eq. 6-6), 1 or more."),
+    ductility: Optional[float] = typer.Option(None, "--ductility", help="The period-based ductility mu_T of the pushover (P695 eq. 6-6), 1 or more (or --pushover)."),
+    pushover: Optional[Path] = typer.Option(None, "--pushover", help="A pushover result: its stored mu_T (period_based_ductility) where --ductility is not given (of --variant where it has several)."),
     smt: Optional[float] = typer.Option(None, "--smt", help="S_MT, the MCE Sa at T, m/s^2 (or --target)."),
     target: bool = typer.Option(False, "--target", help="S_MT from the result's target spectrum at T, times --target-multiple."),
     target_multiple: float = typer.Option(1.5, "--target-multiple", help="--target: S_MT over the target's Sa; 1.5 for a design (DE) spectrum as data/spectra/asce7-dmax.csv, 1 for an MCE one."),
@@ -426,6 +437,7 @@ def margin(
     try:
         if (smt is None) == (not target):
             raise SeisframeError("give S_MT: --smt VALUE (m/s^2) or --target (the result's target spectrum at T)")
+        ductility, note = _margin_ductility(ductility, pushover, variant)
         with open_result(result) as ds:
             found = collapse_intensities(ds, drift_limit=drift_limit, variant=variant, damping=damping).load()
             demand = mce_demand(ds, period, multiple=target_multiple) if target else smt
@@ -435,7 +447,24 @@ def margin(
         _warn_other_period(scaled, period, result)
     except SeisframeError as error:
         _fail(error)
-    typer.echo(f"{result}: FEMA P695 collapse margin ({where}, quality {quality.upper()})\n" + "\n".join(lines))
+    typer.echo(f"{result}: FEMA P695 collapse margin ({where}, quality {quality.upper()}{note})\n" + "\n".join(lines))
+
+
+def _margin_ductility(ductility, pushover, variant):
+    """`margin`: μ_T given, or a pushover result's stored one; and the words the header says of it."""
+    from .analysis import pushover_ductility
+    from .store import open_result
+
+    if ductility is not None and pushover is not None:
+        raise SeisframeError("--ductility and --pushover: give one (mu_T, or the pushover result it is read from)")
+    if ductility is not None:
+        return ductility, ""
+    if pushover is None:
+        raise SeisframeError("give the period-based ductility: --ductility MU or --pushover FILE (a pushover result)")
+    with open_result(pushover) as ds:
+        mu, censored = pushover_ductility(ds, None if ds.sizes.get("variant", 1) == 1 else variant)
+    bound = ", a lower bound: its curve never drops to 0.8 V_max" if censored else ""
+    return mu, f", μ_T {mu:.4g} from {pushover.name}{bound}"
 
 
 def _warn_other_period(scaled, period, path):

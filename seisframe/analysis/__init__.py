@@ -14,7 +14,8 @@ from ._p695 import (BETA_RTR_MAX, BETA_STEP, MCE_OVER_DESIGN, QUALITY, SDCS, SSF
                     collapse_margin, mce_demand, median_collapse_intensity, record_to_record_dispersion,
                     spectral_shape_factor, total_dispersion)
 from ._pushover import (PUSHOVER_PROPERTIES, ULTIMATE_FRACTION, PushoverProperties, fundamental_lateral_mode,
-                        missing_properties, properties_dataset, pushover_point, pushover_properties, ultimate_point)
+                        missing_properties, properties_dataset, pushover_ductility, pushover_point,
+                        pushover_properties, ultimate_point)
 from ._select import at_location, peak_variable, select_runs
 from ._table import peak_table, run_table
 
@@ -29,7 +30,7 @@ __all__ = [
     "total_dispersion",
     "PUSHOVER_PROPERTIES", "ULTIMATE_FRACTION", "PushoverProperties", "fundamental_lateral_mode", "missing_properties",
     "properties_dataset",
-    "pushover_point", "pushover_properties", "ultimate_point",
+    "pushover_ductility", "pushover_point", "pushover_properties", "ultimate_point",
     "at_location", "peak_variable", "select_runs",
     "peak_table", "run_table",
 ]

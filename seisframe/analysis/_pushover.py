@@ -27,7 +27,8 @@ from .._errors import SeisframeError
 from ..vocabulary import PUSHOVER_PROPERTIES, attributes
 
 __all__ = ["ULTIMATE_FRACTION", "PushoverProperties", "PUSHOVER_PROPERTIES", "fundamental_lateral_mode",
-           "ultimate_point", "pushover_point", "missing_properties", "properties_dataset", "pushover_properties"]
+           "ultimate_point", "pushover_point", "missing_properties", "properties_dataset",
+           "pushover_ductility", "pushover_properties"]
 
 ULTIMATE_FRACTION = 0.8
 """δ_u is where the base shear has dropped to this fraction of V_max after the peak (P695 §6.3: 20 %
@@ -278,3 +279,36 @@ def pushover_properties(ds, *, code_period=None, design_base_shear=None) -> xr.D
     found = [pushover_point(roof[v], shear[v], c0=c0[v], mass=float(mass[v]), first_period=float(period[v]),
                             code_period=code[v], design_base_shear=design[v]) for v in range(n)]
     return properties_dataset(found, ds["variant"].values)
+
+
+def pushover_ductility(ds, variant=None):
+    """μ_T of a pushover result, for the collapse margin (P695 eq. 6-6, read by Tables 7-1 and eq. 7-2).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A pushover result with its stored properties (or one they are computed from).
+    variant : int, optional
+        The variant's index; needed where the result has several.
+
+    Returns
+    -------
+    ductility : float
+        μ_T.
+    censored : bool
+        The curve never dropped to 0.8 V_max: μ_T is a lower bound (the SSF and β_RTR it gives are
+        the conservative side of the true ones).
+    """
+    found = ds if "period_based_ductility" in ds else pushover_properties(ds)
+    n = found.sizes["variant"]
+    if variant is None:
+        if n != 1:
+            raise SeisframeError(f"the pushover result has {n} variants: choose one (--variant)")
+        variant = 0
+    if not (isinstance(variant, (int, np.integer)) and 0 <= variant < n):
+        raise SeisframeError(f"variant {variant} is not in the pushover result (variant 0 to {n - 1})")
+    mu = float(found["period_based_ductility"].values[variant])
+    if not math.isfinite(mu):
+        raise SeisframeError(f"variant {variant}'s pushover has no period-based ductility (its curve has no "
+                             "positive base shear)")
+    return mu, bool(found["ultimate_censored"].values[variant])

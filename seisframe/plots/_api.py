@@ -6,6 +6,7 @@ from pathlib import Path
 
 from .._errors import SeisframeError
 from ._animate import write_animation
+from ._collapse import plot_collapse
 from ._figure import DEFAULT_SIZE, LABEL_GID, place_legends, save_figure, separate_labels, tidy
 from ._fragility import plot_fragility
 from ._history import plot_history
@@ -27,6 +28,7 @@ KINDS = {
     "shape": plot_shape,
     "modes": plot_modes,
     "pushover": plot_pushover,
+    "collapse": plot_collapse,
 }
 """Plot kind -> the function that draws it from a dataset, options and the file name."""
 
@@ -82,6 +84,21 @@ class PlotOptions:
         Drift ratios are drawn in % either way.
     log : bool
         ida: logarithmic axes; fragility: a logarithmic intensity-measure axis.
+    period : float or None
+        collapse: T of S_MT and the SSF, s (default: the result's scaling period).
+    ductility : float or None
+        collapse: μ_T (or from `pushover`).
+    pushover : str or Path or None
+        collapse: a pushover result whose stored μ_T is used where `ductility` is not given.
+    smt : float or None
+        collapse: S_MT, m/s^2 (default: the result's target spectrum at T times `target_multiple`).
+    target_multiple : float
+        collapse: S_MT over the target's Sa (1.5: a design spectrum).
+    sdc, quality : str
+        collapse: the seismic design category and the three quality ratings (``"B,B,B"``).
+    drift_limit : float or None
+        collapse: collapse where the largest peak drift ratio reaches it (default: the runs' status or
+        the adaptive IDA's collapse_intensity).
     """
 
     quantity: str = "displacement"
@@ -106,6 +123,14 @@ class PlotOptions:
     method: str = "stripes"
     units: str = "si"
     log: bool = False
+    period: float | None = None
+    ductility: float | None = None
+    pushover: str | Path | None = None
+    smt: float | None = None
+    target_multiple: float = 1.5
+    sdc: str = "Dmax"
+    quality: str = "B,B,B"
+    drift_limit: float | None = None
 
 
 def _check_kind(kind):
