@@ -36,7 +36,7 @@ rho = 7850.0
 [hinge_laws.imk]
 law = "imk"
 yield_moment = 1.5e4
-stiffness = 2.05e9
+stiffness = 2.05e8
 capping = 1.1
 theta_p = 0.02
 theta_pc = 0.08

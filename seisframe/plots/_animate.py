@@ -3,8 +3,8 @@
 Each frame is the shape at time t as `seisframe plot RESULT shape` draws it (the element's cubic with
 ``[output] shapes = true``, true scale for a large motion, one magnification for the whole run), under
 a small axes of the ground acceleration (or, without records, the displacement of the node that
-moves most) with a marker at t. GIF by matplotlib's PillowWriter, MP4 by its FFMpegWriter (ffmpeg on
-PATH); the file is written atomically.
+moves most) with a marker at t; the plastic hinges filled from the frame they yield on. GIF by
+matplotlib's PillowWriter, MP4 by its FFMpegWriter (ffmpeg on PATH); the file is written atomically.
 """
 from __future__ import annotations
 
@@ -19,6 +19,7 @@ from .._atomic import write_atomically
 from .._errors import SeisframeError
 from ._figure import DPI, new_figure, place_legend, tidy
 from ._frame import draw_curves, name_nodes
+from ._hinges import draw_hinges, hinge_marks, move_hinges
 from ._layout import draw_members, member_segments
 from ._result import NO_HISTORIES
 from ._history import _ground
@@ -147,6 +148,8 @@ class _Frames:
             self.ax, s.layout, s.layout.place(drawn[0]), "tab:blue", "deformed")
         self.nodes = self.ax.plot(*drawn[0].T, "o", color="tab:blue", markersize=2 if s.curves is not None else 4,
                                   linestyle="none")[0]
+        self.hinges = hinge_marks(ds, s)
+        self.hinge_markers = None if self.hinges is None else draw_hinges(self.ax, self.hinges, ["tab:blue"])[0]
         if s.trace is not None:
             self.ax.plot(*s.trace.T, "-", color="black", linewidth=0.6, alpha=0.7, label=f"path of {s.trace_node}")
         self.labels = [(i, ann) for i, ann in zip(
@@ -177,6 +180,8 @@ class _Frames:
             for lines, segments in zip(self.members, member_segments(s.layout, s.layout.place(drawn))):
                 lines.set_segments(list(segments))
         self.nodes.set_data(*drawn.T)
+        if self.hinge_markers is not None:
+            move_hinges(self.hinge_markers, self.hinges, k)
         for i, ann in self.labels:
             ann.xy = tuple(drawn[i])
         self.marker.set_xdata([s.times[k]] * 2)

@@ -3,6 +3,7 @@
 With ``[output] shapes = true`` every element is drawn by its own cubic (`seisframe.plots.element_curves`);
 otherwise straight lines join the kept nodes along each member, markers stand for the others. A large
 motion is drawn at true scale, a small one magnified (`shape_magnification`), and the title says which.
+Plastic hinges are circles near their joints: filled once they have yielded, open before.
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from .._errors import SeisframeError
 from ._figure import new_figure
 from ._frame import Geometry, draw_curves, frame_geometry, frame_limits, name_nodes, shape_magnification
 from ._geometry import element_curves, has_shapes, time_index
+from ._hinges import draw_hinges, hinge_marks
 from ._layout import Layout, draw_members, draw_reference, draw_supports, frame_layout, layout_note
 from ._result import NO_HISTORIES, RUN_AXES, choose_run
 
@@ -66,6 +68,8 @@ class Shape:
         `position` is the initial state (t = 0) and `displacements` the change from it (``--dynamic``).
     index : dict
         The run: axis name -> index, for ``Dataset.isel``.
+    time_indices : tuple of int
+        The indices along ``time`` of `times` (empty for a static result).
     """
 
     position: np.ndarray
@@ -83,6 +87,7 @@ class Shape:
     static: bool = False
     index: dict | None = None
     dynamic: bool = False
+    time_indices: tuple = ()
 
     @property
     def time(self):
@@ -258,7 +263,7 @@ def shape_data(ds, options, every=None):
         auto=magnify is None, geometry=frame_geometry(ds, names), layout=frame_layout(ds, names), run=run.label,
         curves=element_curves(ds, run.index, indices, factor, base=0 if dynamic else None) if has_shapes(ds) else None,
         trace=None if options.trace is None else _trace(names, position, u, options.trace, factor),
-        trace_node=options.trace, static=static, index=run.index)
+        trace_node=options.trace, static=static, index=run.index, time_indices=() if static else tuple(indices))
 
 
 def scale_words(s):
@@ -370,7 +375,8 @@ def draw_base(ax, ds, s):
 
 def plot_shape(ds, options, name):
     """Draw the deformed frame at one or more times: the element's cubic where the result keeps shapes,
-    straight lines between kept nodes otherwise.
+    straight lines between kept nodes otherwise; its plastic hinges filled where they have yielded by
+    the time drawn, open where not (`seisframe.plots._hinges`).
 
     Parameters
     ----------
@@ -387,7 +393,11 @@ def plot_shape(ds, options, name):
     fig = new_figure(options.size)
     ax = fig.subplots()
     draw_base(ax, ds, s)
-    draw_shape(ax, s, time_colours(s.times))
+    colours = time_colours(s.times)
+    draw_shape(ax, s, colours)
+    marks = hinge_marks(ds, s)
+    if marks is not None:
+        draw_hinges(ax, marks, colours)
     name_nodes(ax, s.drawn[-1] if len(s.times) == 1 else s.position, s.geometry.names)
     if len(s.times) > 1:
         _colourbar(fig, ax, list(s.times))
