@@ -118,7 +118,11 @@ def test_the_collapse_fragility_draws_the_margin(hinged):
     for value in (m.cmr, m.acmr, m.acmr10, m.acmr20):
         assert f"{value:.3g}" in text
     assert f"ACMR20% {m.acmr20:.3g}: {'pass' if m.passes20 else 'fail'}" in text
-    assert "records_fit" not in drawn and "none" in text  # censored at an unknown level: no fit of their own
+    own = m.record_to_record  # censored at each record's highest intensity run: a fit of their own
+    assert own is not None
+    x = drawn["records_fit"].get_xdata()
+    np.testing.assert_allclose(drawn["records_fit"].get_ydata(), stats.lognorm(s=own.beta, scale=own.median).cdf(x),
+                               rtol=1e-12, atol=1e-15)
 
 
 def test_in_g_every_intensity_is_over_standard_gravity(hinged):
