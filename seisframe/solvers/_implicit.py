@@ -11,8 +11,8 @@ Plastic hinges (`seisframe.solvers._hinge_forces`) add their force to f(u) and t
 Newton matrix, in every formulation: each iteration takes the hinges' trial states from the committed
 ones, a converged step commits them. A frame with hinges is solved by full Newton even when `linear`
 or `pdelta` (its matrix refactored only when a hinge's tangent has changed since the last factor:
-`_factored_for`), an update that does not lower the residual
-halved (`MAX_BACKTRACKS`). A step whose Newton fails (with hinges or in `ancf`) is cut: done again
+`_factored_for`), an update that overshoots searched along
+(`_line_search`). A step whose Newton fails (with hinges or in `ancf`) is cut: done again
 as 2, 4, ... 2^``step_cuts`` sub-steps (the ground acceleration linear in between), the hinges back at
 their state of the step's start; only if the finest cut fails too is the run marked failed.
 """
@@ -41,11 +41,15 @@ MAX_CUTS = 4
 """The default of ``step_cuts``: a step whose Newton fails is retried as 2, 4, ... 2^step_cuts sub-steps
 (``[analysis] step_cuts``)."""
 
-MAX_BACKTRACKS = 6
-"""With plastic hinges, a Newton update that does not lower the residual is halved, up to this many
-times, before the next update: Newton on a law with a kink can otherwise cycle between its branches
-(the elastic tangent overshoots into the plastic range, the plastic one back), as a bilinear hinge
-reversing near yield does."""
+LINE_SEARCH_RATIO = 0.8
+"""With plastic hinges, a Newton update that overshot (the residual's slope along it changed sign and
+is still above this fraction of its start: OpenSees's ``InterpolatedLineSearch`` tolerance) is searched
+along by regula falsi (`_line_search`): Newton on a law with a kink otherwise cycles between its
+branches (the plastic tangent overshoots into the elastic range, the elastic one falls short), as a
+bilinear hinge reversing near yield, or a stiff one, does."""
+
+MAX_LINE_SEARCH = 10
+"""Interpolations a line search may take."""
 
 
 def hht_parameters(alpha):
@@ -159,6 +163,78 @@ def record_hinges(system, committed, k, rotation, moment):
 
 
 @jit
+def _balance(system, u, v, a, u1, v1, a1, force, load, old, residual, work, c0, c2, gamma, dt, alpha, committed,
+             trial, met):
+    """The residual of HHT-α at the trial displacement u1 into ``residual`` (N), with a1, v1 from
+    Newmark's relations and ``force`` = f(u1) (the hinges' trial states at u1, their losses of strength
+    noted in ``met``); returns the force level (N) the residual is measured against."""
+    n = u.shape[0]
+    for i in range(n):
+        a1[i] = c0 * (u1[i] - u[i] - dt * v[i]) - c2 * a[i]
+        v1[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * a1[i])
+    _hinged_force(system, u1, committed, trial, force)
+    if system.hinge_law.shape[0] > 0:
+        note_failures(system, committed, trial, met)
+    band_matvec(system.damping, v1, work)
+    for i in range(n):
+        residual[i] = (1.0 + alpha) * (work[i] + force[i] - load[i])
+        if alpha != 0.0:
+            residual[i] -= alpha * old[i]
+    band_matvec(system.mass, a1, work)
+    scale = max(_norm(work), _norm(force), _norm(load), 1e-300)
+    for i in range(n):
+        residual[i] += work[i]
+    return scale
+
+
+@jit
+def _along(delta, residual):
+    """``−δ · R``: the slope of the residual's energy along the Newton direction −δ, N m."""
+    total = 0.0
+    for i in range(delta.shape[0]):
+        total -= delta[i] * residual[i]
+    return total
+
+
+@jit
+def _line_search(system, u, v, a, u1, v1, a1, force, load, old, residual, delta, work, c0, c2, gamma, dt, alpha,
+                 committed, trial, met, start, scale):
+    """Regula falsi (Illinois) along the last Newton update −δ (from u1 + δ to u1) when it overshot: where the
+    residual's slope along it, ``g(s) = −δ · R(u1 + (1 − s) δ)``, changed sign between s = 0 (``start``)
+    and s = 1 and has not fallen below `LINE_SEARCH_RATIO` of its start. A hinge that crosses its kink
+    within the update (soft on the plastic branch, stiff beyond it, or the reverse) makes Newton's
+    linear model overshoot and the next one undershoot, round and round; g is piecewise linear in s
+    there, so a few interpolations land on the kink's side where the root is. Leaves u1 (and a1, v1,
+    ``force``, ``residual``) at the point found; returns its force level."""
+    g_low, g_high = start, _along(delta, residual)
+    if g_low * g_high >= 0.0 or abs(g_high) <= LINE_SEARCH_RATIO * abs(start):
+        return scale
+    s_low, s_high, s_now = 0.0, 1.0, 1.0
+    side = 0  # which end the last interpolation kept (Illinois: halve its g when kept twice)
+    for _ in range(MAX_LINE_SEARCH):
+        s = s_high - g_high * (s_high - s_low) / (g_high - g_low)
+        for i in range(u1.shape[0]):
+            u1[i] += (s_now - s) * delta[i]
+        s_now = s
+        scale = _balance(system, u, v, a, u1, v1, a1, force, load, old, residual, work, c0, c2, gamma, dt, alpha,
+                         committed, trial, met)
+        g = _along(delta, residual)
+        if abs(g) <= LINE_SEARCH_RATIO * abs(start) or not math.isfinite(g):
+            break
+        if g * g_low < 0.0:  # the root between s_low and s: s_low kept
+            s_high, g_high = s, g
+            if side == -1:
+                g_low *= 0.5
+            side = -1
+        else:
+            s_low, g_low = s, g
+            if side == 1:
+                g_high *= 0.5
+            side = 1
+    return scale
+
+
+@jit
 def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt, alpha,
              tolerance, max_iterations, committed, trial, met, factored, newton):
     """One HHT-α step from (u, v, a), ``force`` = f(u), under the ground acceleration g0 → g1 (m/s^2).
@@ -170,7 +246,6 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
     n = u.shape[0]
     hinged = system.hinge_law.shape[0] > 0
     iterate = system.nonlinear or hinged
-    backtracks = 0
     gamma = 0.5 - alpha
     beta = 0.25 * (1.0 - alpha) ** 2
     c0 = 1.0 / (beta * dt * dt)
@@ -185,22 +260,13 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
     for i in range(n):
         u1[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
     previous = np.inf
+    start = 0.0  # −δ · R where the last update started (0: no update yet)
     for iteration in range(max_iterations):
-        for i in range(n):
-            a1[i] = c0 * (u1[i] - u[i] - dt * v[i]) - c2 * a[i]
-            v1[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * a1[i])
-        _hinged_force(system, u1, committed, trial, force)
-        if hinged:
-            note_failures(system, committed, trial, met)
-        band_matvec(system.damping, v1, work)
-        for i in range(n):
-            residual[i] = (1.0 + alpha) * (work[i] + force[i] - load[i])
-            if alpha != 0.0:
-                residual[i] -= alpha * old[i]
-        band_matvec(system.mass, a1, work)
-        scale = max(_norm(work), _norm(force), _norm(load), 1e-300)
-        for i in range(n):
-            residual[i] += work[i]
+        scale = _balance(system, u, v, a, u1, v1, a1, force, load, old, residual, work, c0, c2, gamma, dt, alpha,
+                         committed, trial, met)
+        if hinged and start != 0.0:
+            scale = _line_search(system, u, v, a, u1, v1, a1, force, load, old, residual, delta, work, c0, c2,
+                                 gamma, dt, alpha, committed, trial, met, start, scale)
         if iterate:
             size = _norm(residual)
             if not math.isfinite(size):  # a non-finite load or state: no Newton can mend it
@@ -209,14 +275,6 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
                 newton[0] = max(newton[0], iteration)
                 newton[1] = max(newton[1], size / scale)
                 return OK
-            if hinged and size >= previous and backtracks < MAX_BACKTRACKS:
-                # no decrease: a hinge's tangent jumped across its kink; back half of the last update
-                for i in range(n):
-                    delta[i] *= 0.5
-                    u1[i] += delta[i]
-                backtracks += 1
-                continue
-            backtracks = 0
             previous = size
             if not _factored_for(system, trial, dt, factored):
                 if not _jacobian(system, u1, c0, (1 + alpha) * c1, 1 + alpha, jacobian, trial):
@@ -224,6 +282,7 @@ def _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, wor
                     return FAILED
                 _note_factor(system, trial, dt, factored)
         band_ldlt_solve(jacobian, residual, delta)
+        start = _along(delta, residual)
         for i in range(n):
             u1[i] -= delta[i]
         if not iterate:  # one exact solve; bring a, v and f up to the solution
