@@ -17,8 +17,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from .vocabulary import (DIAGNOSTICS, HISTORIES, MEASURES, PUSHOVER_PROPERTIES, QUANTITIES, RUN_DIMS, RUN_VALUES,
-                         attributes, history_dims, peak_names)
+from .vocabulary import (DIAGNOSTICS, ENERGIES, HISTORIES, MEASURES, PUSHOVER_PROPERTIES, QUANTITIES, RUN_DIMS,
+                         RUN_VALUES, attributes, history_dims, peak_names)
 
 __all__ = [
     "Row", "Coordinate", "ASKED_BY", "MODES", "DYNAMIC", "STATIC", "PUSHOVER", "MODAL", "COORDINATES", "ATTRIBUTES", "DOCS", "generated",
@@ -144,7 +144,7 @@ DYNAMIC = [
     *_run_value_rows(),
     Row("ground_acceleration", ("scale", "record", "time"), f"{WITH_RECORDS}, {HISTORIES_KEPT}"),
     Row("status", RUN),
-    *(Row(name, RUN, WITH_HINGES if name == "dissipated_energy" else "") for name in DIAGNOSTICS),
+    *(Row(name, RUN, WITH_HINGES if name in ("dissipated_energy", *ENERGIES) else "") for name in DIAGNOSTICS),
     Row("run_key", RUN),
     *MODES,
     Row("rayleigh_alpha", ("variant", "damping")),

@@ -132,10 +132,15 @@ STRAIN_LIMIT = 0.005
 from an exact-strain beam: an elastica's tip off by about 0.7 x the strain x the length
 (docs/validation.md); `check`, `run` and `summary` say so."""
 
+ENERGIES = ("input_energy", "kinetic_energy", "damping_energy", "strain_energy", "energy_balance_error")
+"""The energy balance of a run of a frame with plastic hinges by Newmark or HHT, beside its
+``dissipated_energy``: input = kinetic + damping + strain + dissipated, and the balance's error."""
+
 DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reason", "peak_chord_strain",
-               "dissipated_energy")
+               "dissipated_energy", *ENERGIES)
 """What each run says of how it went, beside its status (`stop_reason` is text, the others numbers);
-``dissipated_energy`` is stored only for frames with plastic hinges."""
+``dissipated_energy`` and the `ENERGIES` are stored only for frames with plastic hinges (the
+`ENERGIES` NaN by central difference)."""
 
 
 def peak_name(quantity: str, dynamic: bool = False) -> str:
@@ -250,6 +255,14 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "dissipated_energy": ("J", "work done on the plastic hinges over the run, the sum over them of the integral of "
                           "M dtheta (the energy they dissipated, and the elastic energy they hold at the end); "
                           "NaN where the run is not ok"),
+    "input_energy": ("J", "work of the effective load on the frame over the run (the ground's, -M iota a_g, and "
+                          "the gravity loads'), relative to the static state; NaN where the run is not ok"),
+    "kinetic_energy": ("J", "kinetic energy (relative to the ground) at the end of the run, less at its start"),
+    "damping_energy": ("J", "work of the damping forces over the run (energy the viscous damping dissipated)"),
+    "strain_energy": ("J", "work of the members' internal forces over the run (their elastic, and geometric, "
+                           "energy at the end, from the static state)"),
+    "energy_balance_error": ("1", "input - kinetic - damping - strain - dissipated energy, over the largest of them: "
+                                  "0 to Newton's tolerance by Newmark, the numerical damping of HHT-alpha"),
 }
 
 

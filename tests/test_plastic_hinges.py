@@ -23,6 +23,7 @@ from seisframe._errors import SeisframeError
 from seisframe.config._schema import FrameSpec, HingeLawSpec, Section
 from seisframe.model import build_model, coordinate_count
 from seisframe.records import read_record
+from seisframe.vocabulary import ENERGIES
 from seisframe.solvers import critical_step, equilibrium, make_outputs, make_system, run_many
 from seisframe.solvers._hinge_forces import (add_hinge_force, add_hinge_tangent_dense, hinge_rotation, hinge_states,
                                              rotation_gradient, rotation_hessian, start_hinges)
@@ -306,6 +307,43 @@ def test_yielding_column_under_el_centro_against_opensees(formulation, bound):
     assert result["dissipated_energy"][0] == pytest.approx(energy, rel=bound)
 
 
+def test_the_energy_balance_of_a_yielding_column():
+    """The yielding column (undamped, El Centro): the input energy is the ground's work on the top mass,
+    ``−m Σ ½(a_g,n + a_g,n+1)(x_n+1 − x_n)`` from the recorded top displacement (the column's own 0.015 kg
+    left out: 1e-6 of it); the kinetic energy ½ m v² of the recorded last velocity; the hinge's work
+    OpenSees's trapezoid of M dθ (test above); both to 1e-5 (1e-6 of the input for the small kinetic
+    energy left at the end, where the column's mass shows); the balance input = kinetic + damping + strain +
+    dissipated holds to 1e-9 by Newmark, and by HHT-α misses by its numerical damping, more at α = −0.1
+    than at −0.05. Damped by C = 0.5 M: the damping's work is ``0.5 m Σ ½(v_n + v_n+1)(x_n+1 − x_n)``."""
+    ag, dt = _el_centro()
+    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"},
+                 {"p": HingeLawSpec(law="bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=2,
+                 section=COLUMN)
+    errors = {}
+    for alpha in (0.0, -0.05, -0.1):
+        out = run_many(m, "linear", "newmark" if alpha == 0.0 else "hht", make_outputs(m, ["B"]), ag[None, :], dt,
+                       np.zeros(m.n_coordinates), quantities=("displacement", "velocity"), tolerance=1e-10,
+                       hht_alpha=alpha)
+        assert out["status"][0] == "ok" and out["dissipated_energy"][0] > 100.0
+        errors[alpha] = out["energy_balance_error"][0]
+        if alpha == 0.0:
+            x, v = out["displacement"][0, :, 0], out["velocity"][0, :, 0]
+            ground = -TOP_MASS * np.sum(0.5 * (ag[1:] + ag[:-1]) * np.diff(x))
+            assert out["input_energy"][0] == pytest.approx(ground, rel=1e-5)
+            assert out["kinetic_energy"][0] == pytest.approx(0.5 * TOP_MASS * v[-1] ** 2, abs=1e-6 * ground)
+            assert out["damping_energy"][0] == 0.0
+            total = out["kinetic_energy"] + out["damping_energy"] + out["strain_energy"] + out["dissipated_energy"]
+            assert total[0] == pytest.approx(out["input_energy"][0], rel=1e-9)
+    assert errors[0.0] <= 1e-9
+    assert 1e-6 < errors[-0.05] < errors[-0.1] < 1e-2
+    damped = run_many(m, "linear", "newmark", make_outputs(m, ["B"]), ag[None, :], dt, np.zeros(m.n_coordinates),
+                      quantities=("displacement", "velocity"), tolerance=1e-10, alpha=0.5)  # C = 0.5 M, 1/s
+    x, v = damped["displacement"][0, :, 0], damped["velocity"][0, :, 0]
+    viscous = 0.5 * TOP_MASS * np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(x))
+    assert damped["damping_energy"][0] == pytest.approx(viscous, rel=1e-5)
+    assert damped["energy_balance_error"][0] <= 1e-9
+
+
 def test_modal_integration_of_a_hinged_frame_is_refused():
     with pytest.raises(SeisframeError, match="'modal' cannot run a frame with plastic hinges"):
         _sdof("linear", "modal")
@@ -378,6 +416,13 @@ def test_a_campaign_stores_the_hinges_histories_peaks_and_energy(tmp_path, formu
     assert np.abs(ours - moment[:, 0]).max() <= 2e-5 * np.abs(moment).max()
     energy = np.sum(0.5 * (moment[1:, 0] + moment[:-1, 0]) * np.diff(rotation[:, 0]))
     assert ds.dissipated_energy.sel(scale=1.0).item() == pytest.approx(energy, rel=2e-5)
+    for name in ENERGIES:  # the energy balance of each run, beside the hinges' work
+        assert ds[name].dims == ds.dissipated_energy.dims and ds[name].attrs["units"] == ("1" if "error" in name
+                                                                                           else "J")
+    assert (ds.energy_balance_error < 1e-6).all()  # Newmark: to Newton's tolerance
+    total = ds.kinetic_energy + ds.damping_energy + ds.strain_energy + ds.dissipated_energy
+    np.testing.assert_allclose(total, ds.input_energy, rtol=1e-6)
+    assert (ds.damping_energy == 0).all()  # the SDOF campaign is undamped
 
 
 def _run(path, check=False):

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..solvers import run_many
-from ..vocabulary import KEEPS_PEAKS, OK
+from ..vocabulary import ENERGIES, KEEPS_PEAKS, OK
 from ._collapse import apply_collapse, cut_at_collapse, find_collapse
 from ._outputs import histories, peaks, recorder, run_values
 
@@ -133,7 +133,8 @@ def run_batch(task: BatchTask, workers: int = 1) -> BatchResult:
     diagnostics = {"newton_iterations": result["newton_iterations"], "newton_residual": result["newton_residual"],
                    "stopped_at": stopped, "stop_reason": stop_reason,
                    "peak_chord_strain": np.where(bad, np.nan, result["peak_chord_strain"]),
-                   "dissipated_energy": np.where(bad, np.nan, result.get("dissipated_energy", np.nan))}
+                   **{name: np.where(bad, np.nan, result.get(name, np.nan))
+                      for name in ("dissipated_energy", *ENERGIES)}}
     values = {**peaks(task.recording, kept, ~np.isin(status, KEEPS_PEAKS)),
               **run_values(task.recording, task.model, result, kept, bad, task.dt)}
     return BatchResult(name=task.name, keys=task.keys, status=status, peaks=values,

@@ -10,7 +10,7 @@ from .._errors import SeisframeError
 from ..vocabulary import COLLAPSED, DIVERGED, FAILED, OK
 from ._batch import central_difference_batch, explicit_factor, implicit_batch, implicit_factor
 from ._explicit import central_difference_hinged_run, central_difference_run
-from ._implicit import FAILED as FAILED_CODE, MAX_CUTS, implicit_hinged_run, implicit_run
+from ._implicit import ENERGY, FAILED as FAILED_CODE, MAX_CUTS, implicit_hinged_run, implicit_run
 from ._modal import natural_modes, tangent_stiffness
 from ._modal_superposition import modal_operators, modal_run
 from ._record import support_forces
@@ -250,7 +250,8 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     workers = workers or os.cpu_count() or 1
     newton = np.zeros((n_runs, 3))  # most Newton updates, worst residual, largest chord strain
     per_hinge = (n_runs, n_records, model.n_hinges)
-    hinges = (np.full(per_hinge, np.nan), np.full(per_hinge, np.nan), np.zeros((n_runs, 1)))
+    balance = integrator in ("newmark", "hht")  # central difference: the hinges' work alone
+    hinges = (np.full(per_hinge, np.nan), np.full(per_hinge, np.nan), np.zeros((n_runs, len(ENERGY) if balance else 1)))
     if (formulation in ("linear", "pdelta") and integrator in ("newmark", "hht", "central-difference")
             and n_runs >= SMALL * workers and not model.n_hinges):
         codes = _run_batched(system, integrator, outputs, ground, dt, u0, v0, hht_alpha, out, workers)
@@ -264,6 +265,8 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     if model.n_hinges:
         result["hinge_rotation"], result["hinge_moment"] = hinges[:2]
         result["dissipated_energy"] = hinges[2][:, 0]
+        if balance:
+            result.update(energy_balance(hinges[2]))
     result["status"] = np.array([STATUS[c] for c in codes])
     uses_newton = (formulation == "ancf" or model.n_hinges) and integrator in ("newmark", "hht")
     reasons = list(STOP_REASONS)
@@ -276,6 +279,24 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     strained = formulation == "ancf" and integrator in ("newmark", "hht")
     result["peak_chord_strain"] = newton[:, 2] if strained else np.full(n_runs, np.nan)
     return result
+
+
+def energy_balance(energy):
+    """The energy balance of hinged runs from their kernels' ``energy`` (runs, `ENERGY`), J: ``input_energy``
+    (the effective load's work: the ground's and gravity's), ``kinetic_energy`` (at the last state, less
+    at the start), ``damping_energy``, ``strain_energy`` (the members' internal work: elastic, and
+    geometric in `pdelta`/`ancf`), ``dissipated_energy`` being the hinges' work (hysteretic, and the
+    little they still hold), and ``energy_balance_error``: ``input − kinetic − damping − strain −
+    dissipated`` over the largest of those magnitudes (1)."""
+    hinge, applied, damping, internal, end, start = energy.T
+    kinetic = end - start
+    strain = internal - hinge
+    error = applied - kinetic - damping - strain - hinge
+    size = np.maximum.reduce([np.abs(applied), np.abs(kinetic), np.abs(damping), np.abs(strain), np.abs(hinge)])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        relative = np.where(size > 0, np.abs(error) / size, 0.0)
+    return {"input_energy": applied, "kinetic_energy": kinetic, "damping_energy": damping, "strain_energy": strain,
+            "energy_balance_error": relative}
 
 
 BATCH = 128

@@ -357,6 +357,46 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
     return FAILED
 
 
+ENERGY = ("hinge_work", "input", "damping", "internal", "kinetic_end", "kinetic_start")
+"""What a hinged run's ``energy`` array holds, J: ``Σ_h ∫ M dθ`` of its hinges, the work of the
+effective load ``Q − M ι a_g`` (gravity and the ground), of the damping forces, of the internal forces
+(members and hinges), all ``∫ u̇ᵀ (·) dt`` by the trapezoidal rule in u step by step (Newmark's
+average acceleration balances them exactly: ``Δuᵀ M (a₀ + a₁)/2 = Δ(½ vᵀ M v)``), and the kinetic
+energy ``½ vᵀ M v`` (relative) at the run's last state and at its start. The balance
+``input − Δkinetic − damping − internal`` is 0 up to Newton's tolerance (HHT-α: its numerical
+damping; cut steps: the step's trapezoid over its sub-steps)."""
+
+
+@jit
+def _account(system, u, v, u1, v1, f0, f1, g0, g1, s0, s1, energy):
+    """Add the step's works (u, v) → (u1, v1), internal forces f0 → f1, to ``energy`` (`ENERGY`)."""
+    effective_load(system, g0, s0)
+    effective_load(system, g1, s1)
+    applied = internal = 0.0
+    for i in range(u.shape[0]):
+        du = u1[i] - u[i]
+        applied += 0.5 * du * (s0[i] + s1[i])
+        internal += 0.5 * du * (f0[i] + f1[i])
+    band_matvec(system.damping, v, s0)
+    band_matvec(system.damping, v1, s1)
+    damping = 0.0
+    for i in range(u.shape[0]):
+        damping += 0.5 * (u1[i] - u[i]) * (s0[i] + s1[i])
+    energy[1] += applied
+    energy[2] += damping
+    energy[3] += internal
+
+
+@jit
+def _kinetic(system, v, work):
+    """``½ vᵀ M v``, J."""
+    band_matvec(system.mass, v, work)
+    total = 0.0
+    for i in range(v.shape[0]):
+        total += 0.5 * v[i] * work[i]
+    return total
+
+
 @jit
 def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0, tolerance, max_iterations, step_cuts,
                         displacement, velocity, acceleration, reaction, newton, hinge_rotation, hinge_moment, energy):
@@ -370,8 +410,9 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
     hinge_rotation, hinge_moment : ndarray (n_records, n_hinges)
         Filled with each hinge's plastic rotation ``θ − M/K_e`` (rad) and moment (N m); zero width:
         not recorded.
-    energy : ndarray (1,)
-        Receives ``Σ_h ∫ M dθ`` over the run (trapezoidal, step by step), J.
+    energy : ndarray (1,) or (6,)
+        Receives ``Σ_h ∫ M dθ`` over the run (trapezoidal, step by step), J; with 6 entries, the
+        energy balance up to the run's last state (`ENERGY`).
 
     Returns
     -------
@@ -405,9 +446,15 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
         _lost(0, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
         return FAILED
     _hinged_force(system, u, committed, trial, force)
+    balance = energy.shape[0] > 1
+    f0, s0, s1 = np.empty(n), np.empty(n), np.empty(n)
+    if balance:
+        energy[4] = energy[5] = _kinetic(system, v, s0)
     n_steps = ground_acceleration.shape[0] - 1
     for step in range(1, n_steps + 1):
         g0, g1 = ground_acceleration[step - 1], ground_acceleration[step]
+        if balance:
+            f0[:] = force
         code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
                         alpha, tolerance, max_iterations, committed, trial, met, factored, newton)
         if code == OK and hinged:
@@ -420,6 +467,9 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
         if code == NON_FINITE:
             _lost(lost_at, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
             return NON_FINITE
+        if code == OK and balance:
+            _account(system, u, v, u1, v1, f0, force, g0, g1, s0, s1, energy)
+            energy[4] = _kinetic(system, v1, s0)
         u, u1 = u1, u
         v, v1 = v1, v
         a, a1 = a1, a

@@ -19,7 +19,7 @@ import xarray as xr
 from .. import __version__
 from .._atomic import commit_file, write_atomically
 from .._errors import SeisframeError
-from ..vocabulary import FORCE_COMPONENTS, FORCE_UNITS, MEASURES, MEMBER_ENDS, RUN_DIMS, attributes, history_dims
+from ..vocabulary import ENERGIES, FORCE_COMPONENTS, FORCE_UNITS, MEASURES, MEMBER_ENDS, RUN_DIMS, attributes, history_dims
 from ._types import DynamicResult, FrameInfo, MeshLayout, ModalResult, PushoverResult, StaticResult
 
 __all__ = ["build_dataset", "dynamic_dataset", "write_dataset", "ResultFile", "open_result", "provenance"]
@@ -193,7 +193,7 @@ def dynamic_dataset(result: DynamicResult) -> xr.Dataset:
     ds["status"] = (run, _squeeze(result, result.status).astype(str), {"long_name": attributes("status")["long_name"]})
     ds["run_key"] = (run, _squeeze(result, result.run_key).astype(str), attributes("run_key"))
     for name, values in result.diagnostics.items():
-        if name == "dissipated_energy" and not result.recording.hinges:
+        if name in ("dissipated_energy", *ENERGIES) and not result.recording.hinges:
             continue
         values = _squeeze(result, values)
         ds[name] = (run, values.astype(str) if values.dtype == object else values, attributes(name))
