@@ -98,11 +98,9 @@ def run_pushover(campaign_file) -> PushoverResult:
     model = variants[0].model
     pushes = [_push(cv, v) for cv, v in zip(campaign_file.variants, variants)]
     control = campaign_file.campaign.analysis.control
-    for cv, (curve, _, _) in zip(campaign_file.variants, pushes):
+    for k, (cv, (curve, pattern, height)) in enumerate(zip(campaign_file.variants, pushes)):
         if curve.reached < cv.analysis.steps:
-            warnings.warn(SeisframeWarning(
-                f"analysis: the push stopped at step {curve.reached} of {cv.analysis.steps} (Newton failed even "
-                "with halved increments: a mechanism or a peak); the curve beyond is NaN"))
+            _say_stopped(campaign_file, k, cv, curve, pattern, height)
     lateral = [v.model.ground_direction for v in variants]
     info = frame_info(campaign_file, variants, nodes)
     shear = np.array([c.load_factor * (ix @ p) for (c, p, _), ix in zip(pushes, lateral)])
@@ -120,6 +118,22 @@ def run_pushover(campaign_file) -> PushoverResult:
         properties=_properties(campaign_file, variants, info, np.array([c.control for c, _, _ in pushes]), shear))
 
 
+def _say_stopped(campaign_file, k, cv, curve, pattern, height):
+    """One line naming the campaign file and the variant: where its push stopped, and whether past its
+    peak (a storey that softens while the others unload can snap the control node back: displacement
+    control of one node cannot follow that)."""
+    reached = curve.control[: curve.reached + 1]
+    shear = curve.load_factor[: curve.reached + 1]
+    past = np.nanargmax(shear) < curve.reached
+    words = (f"analysis: the push of variant {k} stopped at step {curve.reached} of {cv.analysis.steps}, roof drift "
+             f"{100 * reached[-1] / height:.3g} % (Newton failed even with halved increments: "
+             + ("past its peak, the base shear there "
+                f"{shear[-1] / np.nanmax(shear):.3g} x the peak: a snap-back of the control node, or a mechanism"
+                if past else "a mechanism") + "); the curve beyond is NaN")
+    warnings.warn_explicit(SeisframeWarning(words), SeisframeWarning, filename=str(campaign_file.path), lineno=0,
+                           module="seisframe")
+
+
 def _properties(campaign_file, variants, info, roof, shear):
     """Each variant's P695 properties (`seisframe.analysis.pushover_point`) as a dataset on variant; NaN,
     with a warning, for a curve with no positive base shear."""
@@ -130,8 +144,9 @@ def _properties(campaign_file, variants, info, roof, shear):
         phi = mode_shapes(variant, variant.model, [control], cv.analysis.modes)[mode, 0, 0]
         a = cv.analysis
         if not np.any(np.isfinite(shear[k][1:]) & (shear[k][1:] > 0)):
-            warnings.warn(SeisframeWarning(f"analysis: variant {k}'s pushover curve has no positive base shear: its "
-                                           "V_max, yield point and ductility are NaN"))
+            warnings.warn_explicit(SeisframeWarning(f"analysis: variant {k}'s pushover curve has no positive base "
+                                                    "shear: its V_max, yield point and ductility are NaN"),
+                                   SeisframeWarning, filename=str(campaign_file.path), lineno=0, module="seisframe")
             found.append(missing_properties(a.code_period, a.design_base_shear))
             continue
         found.append(pushover_point(roof[k], shear[k], c0=phi * info.participation_factor[k, mode, 0],
