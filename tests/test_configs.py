@@ -111,3 +111,13 @@ def test_the_ida_frame_s_design_sa_at_t1_is_what_its_comment_says():
     sa = cf.target.at(t1) / STANDARD_GRAVITY
     assert sa == pytest.approx(0.6 / t1, rel=1e-3)  # log-log interpolation of the 1/T branch: exact
     assert f"{sa:.3f} g" in path.read_text() and f"{1.5 * sa:.3f} g" in path.read_text()  # design, MCE
+
+
+def test_the_pushover_pushes_the_collapse_ida_s_frame():
+    """configs/moment-frame-pushover.toml gives `seisframe margin` the μ_T of the collapse IDA's frame:
+    the same sections, hinge laws and frame, table for table."""
+    push = load_campaign(ROOT / "configs" / "moment-frame-pushover.toml").campaign
+    ida = load_campaign(ROOT / "configs" / "moment-frame-collapse.toml").campaign
+    assert push.analysis.type == "pushover" and ida.analysis.collapse is not None
+    assert push.sections == ida.sections and push.hinge_laws == ida.hinge_laws and push.frame == ida.frame
+    assert push.analysis.formulation == ida.analysis.formulation
