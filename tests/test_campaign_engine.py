@@ -375,7 +375,8 @@ def test_each_run_says_how_newton_went_and_when_a_run_stopped(tmp_path):
     with xr.open_dataset(run_campaign(one, tmp_path / "one.nc").path) as ds:
         assert (ds.status == "failed").all()
         np.testing.assert_allclose(ds.stopped_at.values, 0.01)  # the first step's sample was not reached
-        assert (ds.stop_reason == "Newton did not converge (or a singular matrix)").all()
+        assert (ds.stop_reason == "Newton did not converge in 1 iterations, with the step cut to dt/16 "
+                                  "(or a singular matrix)").all()
     linear = run_campaign(portal(tmp_path, name="linear.toml"), tmp_path / "linear.nc")
     with xr.open_dataset(linear.path) as ds:
         assert np.isnan(ds.newton_residual).all() and (ds.newton_iterations == 0).all()
