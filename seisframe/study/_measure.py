@@ -12,16 +12,19 @@ import pandas as pd
 from .._errors import SeisframeError
 from ..campaign import damping_stiffness
 from ..solvers import make_outputs, run_many
-from ..vocabulary import OK
+from ..plots._hinges import YIELD_ROTATION
+from ..vocabulary import COLLAPSED, DIVERGED, FAILED, KEEPS_PEAKS, OK
 from ._budget import predicted_seconds, probe
 from ._departure import find_departures
-from ._grid import expand_settings, study_steps
+from ._grid import expand_settings, study_refinements, study_steps
 from ._plot import pareto_front
 from ._scene import prepare_scene
+from ._yielding import (REFERENCE_TOLERANCE, capacity_change, climb, drift_histories, hunt_ladder, output_nodes,
+                        relative_change, richardson, runs_named, scene_intensity, settle)
 
-__all__ = ["Response", "Reference", "Study", "COLUMNS", "QUANTITIES", "REPEATS", "PEAK_FLOOR", "REFERENCE_DIVISOR",
-           "SKIPPED", "Measurement", "simulate", "measure", "peak_difference", "history_errors", "compare", "reference_solution",
-           "run_study"]
+__all__ = ["Response", "Reference", "Study", "COLUMNS", "YIELDING_COLUMNS", "CONVERGENCE_COLUMNS", "QUANTITIES", "REPEATS",
+           "PEAK_FLOOR", "REFERENCE_DIVISOR", "SKIPPED", "Measurement", "simulate", "measure", "peak_difference",
+           "history_errors", "compare", "reference_solution", "yielding_reference", "run_study"]
 
 QUANTITIES = ("displacement", "acceleration", "reaction")
 """What the scene records, and what the errors are measured on: displacement relative to the ground
@@ -66,6 +69,10 @@ class Response:
         Absolute, m/s^2, as displacement.
     reaction : ndarray (n_records, n_steps + 1, n_reaction_rows), optional
         Support reactions, N.
+    drift : ndarray (n_records, n_steps + 1, n_drifts), optional
+        A yielding scene's drift ratios of its ``[output] drifts`` pairs, 1.
+    hinge_rotation : ndarray (n_records, n_steps + 1, n_hinges), optional
+        A frame with plastic hinges: their plastic rotations, rad.
     """
 
     dt: float
@@ -73,6 +80,8 @@ class Response:
     status: np.ndarray
     acceleration: np.ndarray | None = None
     reaction: np.ndarray | None = None
+    drift: np.ndarray | None = None
+    hinge_rotation: np.ndarray | None = None
 
     @property
     def ok(self):
@@ -84,6 +93,11 @@ class Response:
         """``ok``, or the status of the first run that did not end ok."""
         bad = [s for s in self.status if s != OK]
         return str(bad[0]) if bad else OK
+
+    @property
+    def kept(self):
+        """Every record's run ended ``ok`` or ``collapsed`` (its peaks are what it reached)."""
+        return bool(np.all(np.isin(self.status, KEEPS_PEAKS)))
 
 
 @dataclass(frozen=True)
@@ -102,6 +116,13 @@ class Reference:
         when its mesh is halved: upper estimates of its own time and mesh errors.
     changes : dict
         quantity: (step_change, mesh_change), the same for each of QUANTITIES.
+    convergence : dict
+        A yielding scene's: quantity (``peak drift``, ``peak hinge rotation``, ``collapse
+        intensity``): `seisframe.study._yielding.Convergence`, from its runs at dt, 2 dt and 4 dt.
+    ladder : Ladder or None
+        A yielding scene with a collapse limit and records: the collapse ladder.
+    climb : Climb or None
+        The reference's runs up it.
     """
 
     response: Response
@@ -111,6 +132,14 @@ class Reference:
     step_change: tuple
     mesh_change: tuple
     changes: dict = field(default_factory=dict)
+    convergence: dict = field(default_factory=dict)
+    ladder: object = None
+    climb: object = None
+
+    @property
+    def converged(self):
+        """Every checked quantity's Richardson estimate is within REFERENCE_TOLERANCE (True with none)."""
+        return all(c.converged for c in self.convergence.values())
 
     @property
     def error(self):
@@ -128,17 +157,23 @@ class Reference:
 @dataclass
 class Study:
     """The outcome of a study: its table (one row a setting), its reference, its scene, and where
-    asked (``[study] departure``) the departures of the small-displacement models from ancf."""
+    asked (``[study] departure``) the departures of the small-displacement models from ancf; of a
+    yielding scene with a collapse ladder, each setting's climb (None: not run), row by row."""
 
     table: pd.DataFrame
     reference: Reference
     scene: object
     departures: list = field(default_factory=list)
+    climbs: list = field(default_factory=list)
 
 
 def _runner(scene, formulation, integrator, refinement, dt, modes=0, workers=1, every=1):
     state = scene.state(refinement, formulation)
-    outputs = make_outputs(state.model, scene.nodes, every)
+    if scene.yielding:  # the drift pairs' nodes too, and a run stops at the collapse, as the campaign's
+        outputs = make_outputs(state.model, output_nodes(scene), every, drifts=scene.drifts,
+                               collapse_drift=scene.collapse_drift)
+    else:
+        outputs = make_outputs(state.model, scene.nodes, every)
     a = scene.campaign.analysis
 
     def run(ground):
@@ -150,15 +185,27 @@ def _runner(scene, formulation, integrator, refinement, dt, modes=0, workers=1, 
     return run
 
 
-def _response(dt, result):
-    return Response(dt, result["displacement"], result["status"].astype(str), result["acceleration"],
-                    result["reaction"])
+def _response(dt, result, scene=None):
+    """The Response of a run's result; of a yielding scene, with its drifts and hinge rotations, the
+    records beyond the scene's output nodes dropped, and its collapses named (`settle`)."""
+    if scene is None or not scene.yielding:
+        return Response(dt, result["displacement"], result["status"].astype(str), result["acceleration"],
+                        result["reaction"])
+    nodes = output_nodes(scene)
+    width = 2 * len(scene.nodes)
+    drift = drift_histories(scene, result["displacement"], nodes)
+    hinges = result.get("hinge_rotation")
+    displacement, acceleration = result["displacement"], result["acceleration"]
+    status = settle(result["status"], result["stop_reason"], drift, scene.collapse_drift,
+                    (displacement, acceleration, result["reaction"], hinges))
+    return Response(dt, displacement[..., :width], status, acceleration[..., :width], result["reaction"], drift,
+                    hinges)
 
 
 def simulate(scene, formulation, integrator, refinement, dt, modes=0, workers=1) -> Response:
     """Run the scene once (every record) with one setting, recording every step; dt in s."""
     result = _runner(scene, formulation, integrator, refinement, dt, modes, workers)(scene.ground(dt))
-    return _response(dt, result)
+    return _response(dt, result, scene)
 
 
 def _timed(call, argument):
@@ -201,7 +248,7 @@ def _batches(run, ground, seconds, min_time):
     return best
 
 
-def measure(scene, setting, dt, min_time, record_step=0.0, budget=None) -> Measurement:
+def measure(scene, setting, dt, min_time, record_step=0.0, budget=None, extra_runs=0) -> Measurement:
     """Predict a setting's cost, then (within the budget) run it and time it on one thread.
 
     A probe (`seisframe.study._budget.probe`: the kernels compiled, then two short timed runs)
@@ -218,10 +265,15 @@ def measure(scene, setting, dt, min_time, record_step=0.0, budget=None) -> Measu
         (central difference against a coarser reference: saves memory, not accuracy).
     budget : float, optional
         s; None: no budget.
+    extra_runs : int
+        Runs of the scene's length the setting makes besides (a yielding scene's collapse ladder):
+        their predicted time is part of the prediction compared with the budget.
 
     Returns
     -------
     Measurement
+        Of a yielding scene, timed when every run ended ok or collapsed (a collapsed run's time is
+        its time to collapse, as in a campaign).
     """
     every = max(int(record_step / dt * (1 + 1e-9)), 1)
     run = _runner(scene, setting.formulation, setting.integrator, setting.refinement, dt, setting.modes,
@@ -230,14 +282,18 @@ def measure(scene, setting, dt, min_time, record_step=0.0, budget=None) -> Measu
     n_steps, n_records = ground.shape[1] - 1, ground.shape[0]
 
     def within(cost):  # well within the budget: no need to resolve the cost of a step further
-        return budget is not None and predicted_seconds(cost, n_steps, n_records, min_time, REPEATS) <= budget / 3
-    predicted = predicted_seconds(probe(run, ground, within), n_steps, n_records, min_time, REPEATS)
+        return budget is not None and predicted_total(cost) <= budget / 3
+
+    def predicted_total(cost):
+        extra = cost.seconds(n_steps, extra_runs) if extra_runs else 0.0
+        return predicted_seconds(cost, n_steps, n_records, min_time, REPEATS) + extra
+    predicted = predicted_total(probe(run, ground, within))
     if budget is not None and predicted > budget:
         return Measurement(None, math.nan, predicted, math.nan)
     start = time.perf_counter()
     seconds, result = _timed(run, ground)
-    response = _response(dt * every, result)
-    if not response.ok:
+    response = _response(dt * every, result, scene)
+    if not (response.kept if scene.yielding else response.ok):
         return Measurement(response, math.nan, predicted, time.perf_counter() - start)
     per_run = seconds / ground.shape[0]
     if seconds < min_time:
@@ -365,15 +421,18 @@ def _errors(response, reference):
 
 
 def _row(scene, setting, reference, min_time, budget=None):
+    """The row of one setting, and (a yielding scene with a collapse ladder) its climb, or None."""
     state = scene.state(setting.refinement, setting.formulation)
     limit = scene.critical_step(setting.refinement, setting.formulation)
     explicit = setting.integrator == "central-difference"
     dt = setting.critical_fraction * limit if explicit else setting.dt
-    m = measure(scene, setting, dt, min_time, reference.response.dt, budget)
+    ladder = reference.ladder
+    m = measure(scene, setting, dt, min_time, reference.response.dt, budget,
+                extra_runs=ladder.runs if ladder is not None else 0)
     n = state.model.n_coordinates
     ran = m.response is not None
     status = m.response.outcome if ran else SKIPPED.format(seconds=m.predicted, budget=budget)
-    return {
+    row = {
         "formulation": setting.formulation, "integrator": setting.integrator, "dt": dt,
         "elements": state.model.n_elements, "refinement": setting.refinement,
         "modes": min(setting.modes, n) if setting.integrator == "modal" else 0, "steps": scene.n_steps(dt),
@@ -382,6 +441,133 @@ def _row(scene, setting, reference, min_time, budget=None):
         **_errors(m.response, reference), "predicted_seconds": m.predicted, "measured_seconds": m.measured,
         "error_frequency": scene.frequency_error(setting.refinement),
     }
+    if not scene.yielding:
+        return row, None
+    climbed = None
+    if ran and ladder is not None:
+        start = time.perf_counter()
+        every = max(int(reference.response.dt / dt * (1 + 1e-9)), 1)
+        climbed = climb(scene, ladder, setting.formulation, setting.integrator, setting.refinement, dt, every)
+        row["measured_seconds"] += time.perf_counter() - start
+    row.update(_yielding_columns(scene, m.response, reference, climbed))
+    row["stable"] = (ran and m.response.kept and not (explicit and dt > limit)
+                     and not (climbed is not None and climbed.failed.any()))
+    return row, climbed
+
+
+YIELDING_COLUMNS = [
+    "error_peak_drift", "error_peak_hinge_rotation", "error_collapse_intensity", "collapse_intensity",
+    "reference_error_peak_drift", "reference_error_peak_hinge_rotation", "reference_error_collapse_intensity",
+    "peak_drift", "peak_hinge_rotation", "collapsed_runs", "failed_runs",
+]
+"""The columns a yielding scene's table has after COLUMNS, in order."""
+
+CONVERGENCE_COLUMNS = {"peak drift": "reference_error_peak_drift",
+                       "peak hinge rotation": "reference_error_peak_hinge_rotation",
+                       "collapse intensity": "reference_error_collapse_intensity"}
+"""The reference's Richardson estimate of each checked quantity, and its column."""
+
+
+def _largest(history):
+    """The largest |value| of a history over its runs and samples (NaN: none recorded)."""
+    if history is None or history.size == 0 or not np.isfinite(history).any():
+        return math.nan
+    return float(np.nanmax(np.abs(history)))
+
+
+def _yielding_columns(scene, response, reference, climbed):
+    """The yielding scene's columns of a setting (YIELDING_COLUMNS): errors on ok runs only."""
+    ref = reference.response
+    both = response is not None and response.ok and ref.ok
+    out = {"error_peak_drift": relative_change(response.drift, ref.drift) if both else math.nan,
+           "error_peak_hinge_rotation": relative_change(response.hinge_rotation, ref.hinge_rotation, YIELD_ROTATION)
+           if both else math.nan,
+           "error_collapse_intensity": math.nan, "collapse_intensity": math.nan}
+    if climbed is not None:
+        out["error_collapse_intensity"] = capacity_change(climbed.capacity, reference.climb.capacity)
+        out["collapse_intensity"] = float(np.median(climbed.capacity))
+    for quantity, column in CONVERGENCE_COLUMNS.items():
+        found = reference.convergence.get(quantity)
+        out[column] = found.estimate if found is not None else math.nan
+    ran = response is not None
+    out["peak_drift"] = _largest(response.drift) if ran else math.nan
+    out["peak_hinge_rotation"] = _largest(response.hinge_rotation) if ran else math.nan  # below YIELD_ROTATION: elastic
+    statuses = response.status if ran else []
+    out["collapsed_runs"] = runs_named(scene, statuses, reference.ladder, climbed, (COLLAPSED,))
+    out["failed_runs"] = runs_named(scene, statuses, reference.ladder, climbed, (FAILED, DIVERGED))
+    return out
+
+
+def _convergence(runs, climbs):
+    """The reference's Convergence of each quantity it can be checked in: runs and climbs at dt, 2 dt
+    and 4 dt (climbs None without a ladder)."""
+    found = {}
+    for quantity, name, floor in (("peak drift", "drift", 0.0), ("peak hinge rotation", "hinge_rotation", YIELD_ROTATION)):
+        fine, middle, coarse = (getattr(r, name) for r in runs)
+        change = relative_change(middle, fine, floor)
+        if np.isfinite(change):
+            found[quantity] = richardson(quantity, change, relative_change(coarse, middle, floor))
+    if climbs is not None:
+        fine, middle, coarse = (c.capacity for c in climbs)
+        change = capacity_change(middle, fine)
+        if np.isfinite(change):
+            found["collapse intensity"] = richardson("collapse intensity", change, capacity_change(coarse, middle))
+    return found
+
+
+def _yielding_label(dt, elements, refinement, convergence, mesh_drift):
+    label = f"ancf newmark dt={dt:.6g} s elements={elements} (refinement {refinement})"
+    if convergence:
+        verdict = ("converged" if all(c.converged for c in convergence.values())
+                   else "NOT converged")
+        label += (f"; Richardson on dt, 2 dt, 4 dt: " + ", ".join(c.words() for c in convergence.values())
+                  + f": {verdict} (each within {100 * REFERENCE_TOLERANCE:g} %)")
+    if np.isfinite(mesh_drift):
+        label += f"; twice the elements change its peak drift by {100 * mesh_drift:.2g} %"
+    return label
+
+
+def yielding_reference(scene, steps, refinements) -> Reference:
+    """The reference of a yielding scene: ancf, Newmark, the finest step / REFERENCE_DIVISOR, on the
+    grid's finest mesh (its study is of the step and the formulation), with its collapse ladder.
+
+    With a collapse limit and records, the ladder is hunted on it first (`hunt_ladder`; of an
+    ``[scale] ida`` scene, the scene's intensity is then chosen on it, `scene_intensity`). Runs at
+    2 dt and 4 dt (the scene and the ladder) check its convergence in the step Richardson-style
+    (`richardson`: peak drift, peak hinge rotation, collapse intensity), and one on twice the mesh
+    gives the mesh changes; the ``reference_error_*`` of displacement, acceleration and reactions
+    are the larger of the 2 dt and mesh changes, as for an elastic scene.
+
+    Raises
+    ------
+    SeisframeError
+        When one of its timed scene runs fails or diverges (without collapsing).
+    """
+    dt = min(steps) / REFERENCE_DIVISOR
+    fine = max(refinements)
+    ladder = climbed = None
+    if scene.records and np.isfinite(scene.collapse_drift) and scene.drifts:
+        ladder, climbed = hunt_ladder(scene, fine, dt)
+        if scene.campaign.scale.ida is not None:
+            scene.set_intensity(scene_intensity(ladder, climbed))
+    jobs = [(fine, dt), (fine, 2 * dt), (fine, 4 * dt), (2 * fine, dt)]
+    for refinement, _ in jobs:
+        scene.state(refinement, "ancf")
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        runs = list(pool.map(lambda job: simulate(scene, "ancf", "newmark", *job), jobs))
+    for (refinement, step), run in zip(jobs, runs):
+        if not run.kept:
+            raise SeisframeError(f"study: the reference run (ancf newmark dt={step:.6g} s, refinement "
+                                 f"{refinement}) ended {run.outcome}: give smaller [study] dt")
+    climbs = None
+    if ladder is not None:
+        climbs = [climbed] + [climb(scene, ladder, "ancf", "newmark", fine, step) for step in (2 * dt, 4 * dt)]
+    convergence = _convergence(runs[:3], climbs)
+    elements = scene.state(fine, "ancf").model.n_elements
+    label = _yielding_label(dt, elements, fine, convergence, relative_change(runs[3].drift, runs[0].drift))
+    changes = _changes([runs[0], runs[1], runs[3]])
+    step, mesh = changes["displacement"]
+    return Reference(runs[0], fine, elements, label, step, mesh, changes, convergence, ladder, climbed)
 
 
 def run_study(campaign_file, progress=None, budget=None, departure=None) -> Study:
@@ -401,21 +587,30 @@ def run_study(campaign_file, progress=None, budget=None, departure=None) -> Stud
     Returns
     -------
     Study
-        Its table has one row a setting, with the columns COLUMNS.
+        Its table has one row a setting, with the columns COLUMNS; of a yielding scene
+        (`seisframe.study._scene.is_yielding`: plastic hinges, a collapse limit or an adaptive IDA)
+        also YIELDING_COLUMNS, against `yielding_reference`.
     """
     scene = prepare_scene(campaign_file)
     spec = scene.spec
+    yielding = scene.yielding
     settings = expand_settings(spec, scene.base_dt, scene.campaign.analysis.modes,
                                static=scene.campaign.analysis.initial == "static",
-                               hinged=any(m.plastic_hinges for m in scene.campaign.frame.members))
+                               hinged=any(m.plastic_hinges for m in scene.campaign.frame.members), yielding=yielding)
     total = len(settings) + 1
-    reference = reference_solution(scene, study_steps(spec, scene.base_dt), spec.refinement)
+    steps, refinements = study_steps(spec, scene.base_dt, yielding), study_refinements(spec, yielding)
+    if yielding:
+        reference = yielding_reference(scene, steps, refinements)
+    else:
+        reference = reference_solution(scene, steps, spec.refinement)
     if progress:
         progress(1, total)
     budget = spec.budget_seconds if budget is None else (budget or None)
-    rows = []
+    rows, climbs = [], []
     for i, setting in enumerate(settings):
-        rows.append(_row(scene, setting, reference, spec.min_time, budget))
+        row, climbed = _row(scene, setting, reference, spec.min_time, budget)
+        rows.append(row)
+        climbs.append(climbed)
         if progress:
             progress(i + 2, total)
     table = pd.DataFrame(rows)
@@ -424,6 +619,6 @@ def run_study(campaign_file, progress=None, budget=None, departure=None) -> Stud
     departures = []
     if threshold:
         formulations = [f for f in ("linear", "pdelta") if f in spec.formulations] or ["linear", "pdelta"]
-        departures = find_departures(scene, threshold, min(study_steps(spec, scene.base_dt)),
-                                     max(spec.refinement), formulations)
-    return Study(table[COLUMNS], reference, scene, departures)
+        departures = find_departures(scene, threshold, min(steps), max(refinements), formulations)
+    columns = COLUMNS + YIELDING_COLUMNS if yielding else COLUMNS
+    return Study(table[columns], reference, scene, departures, climbs if reference.ladder is not None else [])

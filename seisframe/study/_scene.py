@@ -1,5 +1,10 @@
 """The scene a study measures: variant 0 of a campaign, its first damping entry, its first scale and
-its first records, over one duration, displacement at its output nodes."""
+its first records, over one duration, displacement at its output nodes.
+
+A *yielding* scene (a frame with plastic hinges, ``[analysis] collapse`` or ``[scale] ida``) also
+records its storey drifts (``[output] drifts``) and stops a run as the campaign does, at the collapse
+drift; its intensity is the scene's scale (of ``[scale] ida``: chosen on the collapse ladder,
+`seisframe.study._yielding`)."""
 from __future__ import annotations
 
 import dataclasses
@@ -10,10 +15,11 @@ import numpy as np
 
 from .._errors import SeisframeError
 from ..campaign import damping_table, prepare_variant, read_inputs, scale_factors, time_grid, unit_ground
+from ..campaign._plan import ida_unit_factors
 from ..model import beam_frequency_error, build_model
 from ..solvers import critical_step, equilibrium, natural_modes
 
-__all__ = ["State", "Scene", "prepare_scene"]
+__all__ = ["State", "Scene", "prepare_scene", "is_yielding"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +61,18 @@ class Scene:
     nodes : list of str
         Output nodes: ``[output] nodes``, or the named frame nodes (common to every mesh) when it
         says "all" or nothing.
+    yielding : bool
+        The frame has plastic hinges, or the campaign ``[analysis] collapse`` or ``[scale] ida``.
+    drifts : list of (str, str)
+        ``[output] drifts``: (upper, lower) node pairs whose drift ratios a yielding scene records.
+    collapse_drift : float
+        ``[analysis] collapse`` drift ratio (1); inf without one.
+    intensity : float
+        The scene's intensity in the units of `measure` (of ``[scale] ida``: set by the study).
+    unit_factors : ndarray (n_records,)
+        The factor on each unscaled record per unit of intensity: ``factors = intensity * unit_factors``.
+    measure : str
+        What the intensity is: ``scale factor`` (1), ``PGA`` or ``Sa(T = ... s)`` (m/s^2).
     """
 
     campaign: object
@@ -66,6 +84,12 @@ class Scene:
     duration: float
     base_dt: float
     nodes: list
+    yielding: bool = False
+    drifts: list = field(default_factory=list)
+    collapse_drift: float = math.inf
+    intensity: float = 1.0
+    unit_factors: np.ndarray = field(default_factory=lambda: np.ones(0))
+    measure: str = "scale factor"
     _states: dict = field(default_factory=dict, repr=False)
     _limits: dict = field(default_factory=dict, repr=False)
     _frequency_errors: dict = field(default_factory=dict, repr=False)
@@ -88,8 +112,21 @@ class Scene:
         n = self.n_steps(dt)
         if not self.records:
             return np.zeros((1, n + 1))
-        unit = unit_ground(self.records, dt, n, self.campaign.processing.resample)
-        return self.factors[:, None] * unit
+        return self.factors[:, None] * self.unit(dt)
+
+    def unit(self, dt):
+        """Each record, unscaled, at t = k dt, m/s^2: (n_records, n_steps + 1), as `ground` puts it."""
+        return unit_ground(self.records, dt, self.n_steps(dt), self.campaign.processing.resample)
+
+    def set_intensity(self, intensity):
+        """Scale the records to `intensity` (units of `measure`): one for all, or one a record."""
+        self.intensity = np.asarray(intensity, dtype=float) if np.ndim(intensity) else float(intensity)
+        self.factors = self.intensity * self.unit_factors
+
+    @property
+    def measure_units(self):
+        """The units of `measure`: 1 for a scale factor, m/s^2 for PGA and Sa."""
+        return "1" if self.measure == "scale factor" else "m/s^2"
 
     def state(self, refinement, formulation) -> State:
         """The frame with every member's elements times `refinement`, in its initial state."""
@@ -157,6 +194,30 @@ def _first_records(campaign_file, variant, n):
     return read_inputs(dataclasses.replace(campaign_file, campaign=trimmed))
 
 
+def is_yielding(campaign) -> bool:
+    """A frame with plastic hinges, or a campaign with ``[analysis] collapse`` or ``[scale] ida``."""
+    return (any(m.plastic_hinges for m in campaign.frame.members) or campaign.analysis.collapse is not None
+            or campaign.scale.ida is not None)
+
+
+def _intensity(c, records, variant, factors):
+    """(intensity, unit factors, measure) of the scene's records: the first scale target, or the
+    ``[scale] ida`` start (the study chooses its intensity on the collapse ladder later)."""
+    scale = c.scale
+    if scale.ida is not None:
+        ida = scale.ida
+        period = ida.period if ida.period is not None else variant.first_period
+        units = ida_unit_factors(ida, records, np.array([period]))[0]
+        measure = "PGA" if ida.measure == "pga" else f"Sa(T = {period:.4g} s)"
+        return float(ida.start), np.asarray(units, dtype=float), measure
+    target = float(scale.values[0])
+    measure = {"factor": "scale factor", "pga": "PGA"}.get(scale.kind)
+    if measure is None:
+        period = scale.period if scale.period is not None else variant.first_period
+        measure = f"Sa(T = {period:.4g} s)"
+    return target, np.asarray(factors, dtype=float) / target, measure
+
+
 def prepare_scene(campaign_file) -> Scene:
     """The scene of a campaign file's study.
 
@@ -179,6 +240,18 @@ def prepare_scene(campaign_file) -> Scene:
     variant = prepare_variant(c)
     pairs, _ = damping_table(c, variant)
     alpha, beta = pairs[0]
-    factors = scale_factors(c.scale, records, variant.first_period)[0] if records else np.ones(0)
-    return Scene(c, campaign_file.text, records, np.asarray(factors, dtype=float), float(alpha), float(beta),
-                 float(duration), float(base_dt), _scene_nodes(c, variant.model))
+    yielding = is_yielding(c)
+    if records and c.scale.ida is None:
+        factors = scale_factors(c.scale, records, variant.first_period)[0]
+    else:
+        factors = np.ones(len(records))
+    scene = Scene(c, campaign_file.text, records, np.asarray(factors, dtype=float), float(alpha), float(beta),
+                  float(duration), float(base_dt), _scene_nodes(c, variant.model))
+    if yielding:
+        scene.yielding = True
+        scene.drifts = [tuple(pair) for pair in c.output.drifts]
+        scene.collapse_drift = c.analysis.collapse.drift if c.analysis.collapse is not None else math.inf
+        if records:
+            intensity, scene.unit_factors, scene.measure = _intensity(c, records, variant, factors)
+            scene.set_intensity(intensity)
+    return scene

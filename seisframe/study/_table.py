@@ -12,7 +12,8 @@ from .._errors import SeisframeError
 from ..store import write_dataset
 from ._plot import plot_pareto
 
-__all__ = ["VARIABLES", "DEPARTURE_VARIABLES", "study_dataset", "departure_table", "write_study", "default_folder"]
+__all__ = ["VARIABLES", "DEPARTURE_VARIABLES", "LADDER_VARIABLES", "study_dataset", "departure_table", "write_study",
+           "default_folder"]
 
 VARIABLES = {  # column: (units, long_name)
     "formulation": ("1", "formulation: ancf (large displacement) or linear"),
@@ -43,8 +44,30 @@ VARIABLES = {  # column: (units, long_name)
     "predicted_seconds": ("s", "wall time of the setting's measurement (run and timed batches) predicted by a probe"),
     "measured_seconds": ("s", "measured wall time of the setting's measurement (NaN: skipped)"),
     "error_frequency": ("1", "largest relative error of the mesh's first analysis.modes frequencies against converged beam theory (modes paired by shape)"),
+    "error_peak_drift": ("1", "yielding scene: relative error of the peak storey drift ratio against the reference, worst drift pair and record (ok runs only)"),
+    "error_peak_hinge_rotation": ("1", "yielding scene: relative error of the peak plastic hinge rotation against the reference, worst hinge and record (ok runs only)"),
+    "error_collapse_intensity": ("1", "yielding scene with a collapse limit: relative error of the collapse intensity on the ladder against the reference's, worst record"),
+    "collapse_intensity": ("ladder measure", "yielding scene with a collapse limit: intensity at which the peak drift ratio reaches the limit along the ladder, interpolated (median over the records; units of the ladder's measure)"),
+    "reference_error_peak_drift": ("1", "Richardson estimate of the reference's own peak drift error, from its runs at dt, 2 dt and 4 dt"),
+    "reference_error_peak_hinge_rotation": ("1", "Richardson estimate of the reference's own peak hinge rotation error"),
+    "reference_error_collapse_intensity": ("1", "Richardson estimate of the reference's own collapse intensity error"),
+    "peak_drift": ("1", "yielding scene: largest absolute storey drift ratio of the setting's scene runs"),
+    "peak_hinge_rotation": ("rad", "yielding scene: largest absolute plastic hinge rotation of the setting's scene runs"),
+    "collapsed_runs": ("1", "the setting's runs that collapsed: 'scene RECORD' (a timed run), 'RECORD at I' (a ladder run at intensity I)"),
+    "failed_runs": ("1", "the setting's runs that failed or diverged without collapsing (the setting is then not stable)"),
 }
 """Units and long name of every column of the study table."""
+
+LADDER_VARIABLES = {  # variable: (dims, units, long_name)
+    "ladder_intensity": (("record", "rung"), "ladder measure", "the collapse ladder's intensities (units of its measure; NaN pads)"),
+    "ladder_peak_drift": (("setting", "record", "rung"), "1", "largest absolute drift ratio of each ladder run (NaN: not run)"),
+    "ladder_status": (("setting", "record", "rung"), "1", "status of each ladder run: ok, collapsed, failed, diverged ('': not run)"),
+    "ladder_collapse_intensity": (("setting", "record"), "ladder measure", "each record's collapse intensity on the ladder (NaN: the limit not reached)"),
+    "reference_ladder_peak_drift": (("record", "rung"), "1", "the reference's largest absolute drift ratio of each ladder run"),
+    "reference_ladder_status": (("record", "rung"), "1", "the reference's status of each ladder run"),
+    "reference_collapse_intensity": (("record",), "ladder measure", "the reference's collapse intensity of each record"),
+}
+"""A yielding scene's collapse ladder in study.nc: dims, units and long name of each variable."""
 
 DEPARTURE_VARIABLES = {  # column: (units, long_name)
     "departure_formulation": ("1", "the small-displacement formulation compared with ancf"),
@@ -59,7 +82,7 @@ DEPARTURE_VARIABLES = {  # column: (units, long_name)
 }
 """Units and long name of every column of departure.csv (and variable of study.nc along `departure`)."""
 
-STRINGS = ("formulation", "integrator", "status", "reference")
+STRINGS = ("formulation", "integrator", "status", "reference", "collapsed_runs", "failed_runs")
 
 
 def _variable(table, name):
@@ -71,7 +94,7 @@ def _variable(table, name):
 
 def _attrs(study):
     scene, ref = study.scene, study.reference
-    return {
+    out = {
         "seisframe_version": __version__,
         "campaign": scene.text,
         "reference": ref.label,
@@ -89,6 +112,56 @@ def _attrs(study):
                  "support reactions, every step",
         "budget": scene.spec.budget,
     }
+    if scene.yielding:
+        out.update(_yielding_attrs(study))
+    return out
+
+
+def _yielding_attrs(study):
+    scene, ref = study.scene, study.reference
+    out = {
+        "yielding": "plastic hinges, a collapse limit or an adaptive IDA: drifts, hinge rotations and the "
+                    "collapse ladder measured; the reference on the grid's finest mesh",
+        "scene_intensity": list(map(float, np.atleast_1d(scene.intensity))),
+        "intensity_measure": scene.measure,
+        "collapse_drift": scene.collapse_drift if np.isfinite(scene.collapse_drift) else "none",
+        "reference_converged": int(ref.converged),
+    }
+    for quantity, c in ref.convergence.items():
+        key = quantity.replace(" ", "_")
+        out[f"reference_{key}_changes"] = [c.change, c.coarser_change]
+        out[f"reference_{key}_order"] = c.order
+    if ref.ladder is not None:
+        out["ladder_cap"] = ref.ladder.cap
+        out["ladder"] = (f"each record at its rungs (ladder_intensity, {scene.measure}), stopped past "
+                         f"{ref.ladder.cap:g} drift; collapse intensity where the largest peak drift ratio first "
+                         f"reaches {ref.ladder.limit:g}, linear in it between rungs (from 0 at 0)")
+    return out
+
+
+def _ladder_variables(study, ds):
+    ref = study.reference
+    ladder = ref.ladder
+    n_settings = ds.sizes["setting"]
+    shape = ladder.intensity.shape
+    peak = np.full((n_settings, *shape), np.nan)
+    status = np.full((n_settings, *shape), "", dtype=object)
+    capacity = np.full((n_settings, shape[0]), np.nan)
+    for i, climbed in enumerate(study.climbs):
+        if climbed is not None:
+            peak[i], status[i], capacity[i] = climbed.peak_drift, climbed.status, climbed.capacity
+    values = {"ladder_intensity": ladder.intensity, "ladder_peak_drift": peak, "ladder_status": status,
+              "ladder_collapse_intensity": capacity, "reference_ladder_peak_drift": ref.climb.peak_drift,
+              "reference_ladder_status": ref.climb.status.astype(object),
+              "reference_collapse_intensity": ref.climb.capacity}
+    names = [r.name for r in study.scene.records]
+    ds.coords["record"] = ("record", np.array(names, dtype=object), {"units": "1", "long_name": "the scene's records"})
+    ds.coords["rung"] = ("rung", np.arange(shape[1]), {"units": "1", "long_name": "rung of the collapse ladder"})
+    for name, (dims, units, long_name) in LADDER_VARIABLES.items():
+        units = study.scene.measure_units if units == "ladder measure" else units
+        value = values[name]
+        value = value.astype(str).astype(object) if value.dtype == object else value
+        ds[name] = (dims, value, {"units": units, "long_name": long_name})
 
 
 def departure_table(study):
@@ -118,7 +191,10 @@ def study_dataset(study) -> xr.Dataset:
     for name in table.columns:
         if name not in coords:
             units, long_name = VARIABLES[name]
+            units = study.scene.measure_units if units == "ladder measure" else units
             ds[name] = ("setting", _variable(table, name), {"units": units, "long_name": long_name})
+    if study.reference.ladder is not None:
+        _ladder_variables(study, ds)
     if study.departures:
         _departure_variables(study, ds)
     return ds
