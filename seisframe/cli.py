@@ -365,6 +365,9 @@ def study(
     The scene: variant 0, first damping entry, first scale, first n records (\\[study] records = n, default 1).
 
     Errors are relative to a converged ancf Newmark reference (finest step / 8, twice the finest mesh).
+    A frame with plastic hinges, [analysis] collapse or [scale] ida: steps and formulations on the
+    campaign's mesh, also peak drift, hinge rotation and collapse intensity (a ladder of scales), the
+    reference on the finest mesh and checked Richardson-style (dt, 2 dt, 4 dt).
     """
     from .config import load_campaign
     from .study import default_folder, run_study, write_study
@@ -401,11 +404,19 @@ def _study_lines(result, folder, written):
     for _, row in skipped.iterrows():
         lines.append(f"  skipped: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
                      f"elements={row['elements']}: {row['status'].removeprefix('skipped ')}")
+    yielding = "error_peak_drift" in table
     for _, row in table[table["pareto"]].sort_values("seconds_per_run").iterrows():
         lines.append(f"  pareto: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s "
                      f"elements={row['elements']}: {row['seconds_per_run'] * 1e3:.3g} ms a run, peak error "
                      f"{row['error_peak_displacement']:.2g} (acceleration {row['error_peak_acceleration']:.2g}, "
-                     f"reaction {row['error_peak_reaction']:.2g})")
+                     f"reaction {row['error_peak_reaction']:.2g})"
+                     + (f"; drift {row['error_peak_drift']:.2g}, hinge rotation {row['error_peak_hinge_rotation']:.2g}, "
+                        f"collapse intensity {row['error_collapse_intensity']:.2g}" if yielding else ""))
+    if yielding:
+        unstable = table[~table["stable"].astype(bool) & ~table["status"].str.startswith("skipped")]
+        for _, row in unstable.iterrows():
+            lines.append(f"  not stable: {row['formulation']} {row['integrator']} dt={row['dt']:.3g} s: "
+                         f"{row['failed_runs'] or row['status']}")
     for d in result.departures:
         lines.append(_departure_line(d))
     return "\n".join(lines)

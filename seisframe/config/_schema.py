@@ -365,9 +365,10 @@ class StudySpec(_Table):
 
     formulations, integrators: the settings are their Cartesian product with `refinement` and the
     steps (`modal` only with `linear`). dt: steps of the implicit and modal integrators, s (default:
-    the campaign's step x [1/4, 1, 4]). critical_fraction: steps of central difference as fractions of
-    its critical step (a fraction above 1 is run and reported unstable). refinement: factors applied
-    to every member's `elements`. modes: modes kept by the modal integrator (default [analysis.modes];
+    the campaign's step x [1/4, 1, 4]; of a yielding scene, with plastic hinges, `[analysis] collapse`
+    or `[scale] ida`: x [1/4, 1/2, 1, 2]). critical_fraction: steps of central difference as fractions
+    of its critical step (a fraction above 1 is run and reported unstable). refinement: factors applied
+    to every member's `elements` (default [1, 2]; of a yielding scene [1]). modes: modes kept by the modal integrator (default [analysis.modes];
     a number above the frame's coordinates keeps them all). records: how many of the campaign's first
     records make the scene. duration: s (default: the campaign's). min_time: s, each setting is timed
     over enough runs to last at least this long. budget: s, a setting whose measurement (its run and

@@ -490,8 +490,9 @@ def _yielding_columns(scene, response, reference, climbed):
         found = reference.convergence.get(quantity)
         out[column] = found.estimate if found is not None else math.nan
     ran = response is not None
-    out["peak_drift"] = _largest(response.drift) if ran else math.nan
-    out["peak_hinge_rotation"] = _largest(response.hinge_rotation) if ran else math.nan  # below YIELD_ROTATION: elastic
+    kept = ran and response.kept  # a failed run's peaks are not kept, as in a campaign
+    out["peak_drift"] = _largest(response.drift) if kept else math.nan
+    out["peak_hinge_rotation"] = _largest(response.hinge_rotation) if kept else math.nan  # < YIELD_ROTATION: elastic
     statuses = response.status if ran else []
     out["collapsed_runs"] = runs_named(scene, statuses, reference.ladder, climbed, (COLLAPSED,))
     out["failed_runs"] = runs_named(scene, statuses, reference.ladder, climbed, (FAILED, DIVERGED))

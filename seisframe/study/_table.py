@@ -51,8 +51,8 @@ VARIABLES = {  # column: (units, long_name)
     "reference_error_peak_drift": ("1", "Richardson estimate of the reference's own peak drift error, from its runs at dt, 2 dt and 4 dt"),
     "reference_error_peak_hinge_rotation": ("1", "Richardson estimate of the reference's own peak hinge rotation error"),
     "reference_error_collapse_intensity": ("1", "Richardson estimate of the reference's own collapse intensity error"),
-    "peak_drift": ("1", "yielding scene: largest absolute storey drift ratio of the setting's scene runs"),
-    "peak_hinge_rotation": ("rad", "yielding scene: largest absolute plastic hinge rotation of the setting's scene runs"),
+    "peak_drift": ("1", "yielding scene: largest absolute storey drift ratio of the setting's scene runs (NaN: one failed)"),
+    "peak_hinge_rotation": ("rad", "yielding scene: largest absolute plastic hinge rotation of the setting's scene runs (NaN: one failed)"),
     "collapsed_runs": ("1", "the setting's runs that collapsed: 'scene RECORD' (a timed run), 'RECORD at I' (a ladder run at intensity I)"),
     "failed_runs": ("1", "the setting's runs that failed or diverged without collapsing (the setting is then not stable)"),
 }
