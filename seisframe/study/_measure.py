@@ -615,7 +615,8 @@ def run_study(campaign_file, progress=None, budget=None, departure=None) -> Stud
         if progress:
             progress(i + 2, total)
     table = pd.DataFrame(rows)
-    table["pareto"] = pareto_front(table, reference.error[0])
+    # errors closer than the reference's own are not resolved; a yielding scene's settings share its mesh
+    table["pareto"] = pareto_front(table, reference.step_change[0] if yielding else reference.error[0])
     threshold = spec.departure if departure is None else departure
     departures = []
     if threshold:
