@@ -31,7 +31,8 @@ __all__ = [
     "Scene", "State", "is_yielding", "prepare_scene",
     "DEPARTURE_VARIABLES", "LADDER_VARIABLES", "VARIABLES", "default_folder", "departure_table", "study_dataset",
     "write_study",
-    "LADDER_CAP", "LADDER_RUNGS", "LADDER_SPLITS", "LADDER_START", "NOMINAL_ORDER", "REFERENCE_TOLERANCE", "SCENE_SHARE",
+    "LADDER_CAP", "LADDER_RUNGS", "LADDER_SPLITS", "LADDER_START", "NOMINAL_ORDER", "REFERENCE_TOLERANCE",
+    "SCENE_SHARE",
     "Climb", "Convergence", "Ladder", "climb", "collapse_capacity", "hunt_ladder", "richardson",
     "BISECTIONS", "LADDER", "Departure", "departure_measure", "find_departures",
 ]

@@ -22,8 +22,8 @@ from ._scene import prepare_scene
 from ._yielding import (REFERENCE_TOLERANCE, capacity_change, climb, drift_histories, hunt_ladder, output_nodes,
                         relative_change, richardson, runs_named, scene_intensity, settle)
 
-__all__ = ["Response", "Reference", "Study", "COLUMNS", "YIELDING_COLUMNS", "CONVERGENCE_COLUMNS", "QUANTITIES", "REPEATS",
-           "PEAK_FLOOR", "REFERENCE_DIVISOR", "SKIPPED", "Measurement", "simulate", "measure", "peak_difference",
+__all__ = ["Response", "Reference", "Study", "COLUMNS", "YIELDING_COLUMNS", "CONVERGENCE_COLUMNS", "QUANTITIES",
+           "REPEATS", "PEAK_FLOOR", "REFERENCE_DIVISOR", "SKIPPED", "Measurement", "simulate", "measure", "peak_difference",
            "history_errors", "compare", "reference_solution", "yielding_reference", "run_study"]
 
 QUANTITIES = ("displacement", "acceleration", "reaction")
@@ -503,7 +503,8 @@ def _convergence(runs, climbs):
     """The reference's Convergence of each quantity it can be checked in: runs and climbs at dt, 2 dt
     and 4 dt (climbs None without a ladder)."""
     found = {}
-    for quantity, name, floor in (("peak drift", "drift", 0.0), ("peak hinge rotation", "hinge_rotation", YIELD_ROTATION)):
+    checked = (("peak drift", "drift", 0.0), ("peak hinge rotation", "hinge_rotation", YIELD_ROTATION))
+    for quantity, name, floor in checked:
         fine, middle, coarse = (getattr(r, name) for r in runs)
         change = relative_change(middle, fine, floor)
         if np.isfinite(change):

@@ -1,6 +1,7 @@
 """A study on disk: study.csv, study.nc (xarray along `setting`) and pareto.png, each written atomically."""
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -230,7 +231,8 @@ def write_study(study, folder):
         raise SeisframeError("pareto.png needs matplotlib: pip install 'matplotlib>=3.7'") from None
     nc = write_dataset(study_dataset(study), folder / "study.nc")
     csv = _atomic(folder / "study.csv", lambda tmp: study.table.to_csv(tmp, index=False, float_format="%.6g"))
-    title = f"{study.scene.campaign.title or 'study'}\nerrors against {study.reference.label}"
+    label = textwrap.fill(f"errors against {study.reference.label}", 150)  # a yielding scene's is long
+    title = f"{study.scene.campaign.title or 'study'}\n{label}"
     png = _atomic(folder / "pareto.png", lambda tmp: plot_pareto(study.table, tmp, study.reference.error[0], title))
     written = [csv, nc, png]
     if study.departures:
