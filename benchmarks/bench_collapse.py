@@ -100,7 +100,7 @@ def sample(runs, count):
         groups.setdefault(run["status"], []).append(run)
     shares = {status: max(1, round(count * len(group) / len(runs))) for status, group in groups.items()}
     while sum(shares.values()) > max(count, len(groups)):
-        shares[max(shares, key=lambda s: shares[s] / len(groups[s]))] -= 1
+        shares[max((s for s in shares if shares[s] > 1), key=lambda s: shares[s] / len(groups[s]))] -= 1
     picked = []
     for status, group in groups.items():
         key = (lambda run: (run["stopped_at"], run["record"])) if status != "ok" else (lambda run: (run["record"], run["run"]))

@@ -6,7 +6,9 @@ The campaign file is read with `tomllib` and built in OpenSees (ndm 2, ndf 3, SI
 * Members. Each member of ``elements = k`` is k equal ``elasticBeamColumn`` elements (``-mass rho*A
   -cMass``). Members that are not horizontal (the columns, the leaning column) take the ``PDelta``
   geomTransf (seisframe's ``pdelta``: the geometric stiffness of the axial forces; the beams' and the
-  links' axial forces are near zero, they take ``Linear``; ``pdelta="all"`` puts PDelta on every member).
+  links' axial forces are near zero, they take ``Linear``; ``pdelta="all"`` puts PDelta on every member;
+  ``pdelta="static"`` is seisframe's ``pdelta`` itself, the static axial forces' geometric stiffness
+  held constant: `build`).
 * Plastic hinges. A member end with ``plastic_hinges`` gets a node of its own at the joint, tied to it by
   ``equalDOF(joint, node, 1, 2)`` and by a ``zeroLength`` rotational spring (``-dir 3``) from the joint
   to it: its deformation is the member end's rotation relative to the joint, counter-clockwise, and its
@@ -28,7 +30,7 @@ The campaign file is read with `tomllib` and built in OpenSees (ndm 2, ndf 3, SI
   beta on its initial stiffness) and an axial one (A, I x 1e-9, no mass, no damping); their stiffness
   and geometric stiffness sum to the member's. ``damping="element"`` is the common script instead: one
   element each, ``region -eleOnly`` with beta on its whole initial stiffness (axial included). Either
-  way the springs get no damping and the lumped masses ``region -node ... -rayleigh alpha 0 0 0``.
+  way the springs get no damping and the lumped masses ``region -nodeOnly ... -rayleigh alpha 0 0 0``.
 * Ground motion. The PEER ``.AT2`` record is read here (units of g, 9.80665 m/s^2), its mean removed
   (``[processing] remove_mean``), times the scale factor, as a ``Path`` series at the record's own step
   (linear in between, 0 after its end). It enters as the nodal loads ``-(M r) a_g(t)`` of a ``Plain``
@@ -64,9 +66,10 @@ _LINEAR, _PDELTA = 1, 2
 ALGORITHM, ITERATIONS = "KrylovNewton", 50
 """The transient's algorithm and its iterations a step. Newton on IMKBilin converges linearly where a
 spring leaves its elastic branch (its tangent is the secant from the committed state: a ratio ~0.64 an
-iteration in this frame, 30 iterations to 1e-10 m), and a step that fails leaves the spring stuck (its
-trial tangent kept: the sub-steps then converge with the spring rigid and its moment frozen below
-yield); KrylovNewton converges there in ~8."""
+iteration in this frame, 30 iterations to 1e-10 m; with 25 the step fails), and after a step that fails
+the spring is stuck: the sub-steps that follow converge with its rotation frozen (seen in this frame at
+x 0.3 of Northridge: the base hinges' moments held 2 % below M_y for ten steps while the storey drifted
+on, then 18 % off seisframe). KrylovNewton converges there in ~8 iterations to the same state."""
 _SPLIT = 1e-9  # the share of A (I) the bending (axial) element of a parallel pair keeps
 
 
