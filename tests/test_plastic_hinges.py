@@ -593,6 +593,21 @@ def test_stiff_bilinear_hinges_at_every_member_end_against_opensees():
     assert np.abs(out["hinge_moment"][0] - moment).max() <= 1e-5 * np.abs(moment).max()
 
 
+def _imk_column(**law):
+    """The stiff, light column with a top mass on an IMK base hinge (M_y 80 kN m, K 1e8 N m/rad, θ_p
+    0.01, θ_pc 0.1, capping 1.1, residual 0.3, and `law`'s keys): seisframe's model and the OpenSeesPy
+    frame of tests/opensees_hinges.py (IMKBilin, its arguments from `HingeLaw.imk_arguments`)."""
+    keys = dict(yield_moment=8.0e4, stiffness=1.0e8, theta_p=0.01, theta_pc=0.1, capping=1.1, residual=0.3,
+                deterioration=[60.0, 60.0, 120.0])
+    imk = HingeLawSpec(law="imk", **{**keys, **law})
+    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"}, {"p": imk},
+                 masses={"B": TOP_MASS}, elements=2, section=COLUMN)
+    frame = {"nodes": {"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, "supports": {"A": "fixed"}, "masses": {"B": TOP_MASS},
+             "members": [dict(COLUMN, elements=2, hinges={"start": ("IMKBilin", *imk.hinge_law().imk_arguments())},
+                              **{"from": "A", "to": "B"})]}
+    return m, frame
+
+
 def test_deteriorating_imk_column_under_el_centro_against_opensees():
     """The column of the Steel01 test on an IMK hinge (OpenSees IMKBilin, its arguments from
     `HingeLaw.imk_arguments`) with cyclic deterioration, El Centro x 2: it passes its capping point
@@ -601,13 +616,7 @@ def test_deteriorating_imk_column_under_el_centro_against_opensees():
     mass. Top displacement, hinge moment and energy to 1e-4 (measured 2.7e-5, 2.0e-5, 2e-6)."""
     ag, dt = _el_centro()
     ag = 2.0 * ag
-    imk = HingeLawSpec(law="imk", yield_moment=8.0e4, stiffness=1.0e8, theta_p=0.01, theta_pc=0.1, capping=1.1,
-                       residual=0.3, deterioration=[60.0, 60.0, 120.0])
-    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"}, {"p": imk},
-                 masses={"B": TOP_MASS}, elements=2, section=COLUMN)
-    frame = {"nodes": {"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, "supports": {"A": "fixed"}, "masses": {"B": TOP_MASS},
-             "members": [dict(COLUMN, elements=2, hinges={"start": ("IMKBilin", *imk.hinge_law().imk_arguments())},
-                              **{"from": "A", "to": "B"})]}
+    m, frame = _imk_column()
     x, rotation, moment = opensees_hinges.transient(frame, ag, dt, "B")
     assert np.abs(rotation[:, 0] - moment[:, 0] / 1.0e8).max() > 0.05  # past capping
     out = run_many(m, "linear", "newmark", make_outputs(m, ["B"]), ag[None, :], dt, np.zeros(m.n_coordinates),
@@ -629,13 +638,7 @@ def test_newton_on_an_imk_hinge_takes_the_slope_of_its_branch(factor):
     are OpenSeesPy's to 1e-4 of the peak (measured 3.5e-6, 2.1e-6)."""
     ag, dt = _el_centro()
     ag = factor * ag
-    imk = HingeLawSpec(law="imk", yield_moment=8.0e4, stiffness=1.0e8, theta_p=0.01, theta_pc=0.1, theta_u=0.06,
-                       capping=1.1, residual=0.3, deterioration=[600.0, 600.0, 1200.0])
-    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"}, {"p": imk},
-                 masses={"B": TOP_MASS}, elements=2, section=COLUMN)
-    frame = {"nodes": {"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, "supports": {"A": "fixed"}, "masses": {"B": TOP_MASS},
-             "members": [dict(COLUMN, elements=2, hinges={"start": ("IMKBilin", *imk.hinge_law().imk_arguments())},
-                              **{"from": "A", "to": "B"})]}
+    m, frame = _imk_column(theta_u=0.06, deterioration=[600.0, 600.0, 1200.0])
     x, _, moment = opensees_hinges.transient(frame, ag, dt, "B")
     out = run_many(m, "linear", "newmark", make_outputs(m, ["B"]), ag[None, :], dt, np.zeros(m.n_coordinates),
                    quantities=("displacement",), tolerance=1e-10)
@@ -657,13 +660,7 @@ def test_an_imk_hinge_that_loses_its_strength_leaves_a_mechanism_that_moves_free
 
     ag, dt = _el_centro()
     ag = 3.0 * ag
-    imk = HingeLawSpec(law="imk", yield_moment=8.0e4, stiffness=1.0e8, theta_p=0.01, theta_pc=0.1, capping=1.1,
-                       residual=0.3, deterioration=[60.0, 60.0, 120.0])
-    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"}, {"p": imk},
-                 masses={"B": TOP_MASS}, elements=2, section=COLUMN)
-    frame = {"nodes": {"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, "supports": {"A": "fixed"}, "masses": {"B": TOP_MASS},
-             "members": [dict(COLUMN, elements=2, hinges={"start": ("IMKBilin", *imk.hinge_law().imk_arguments())},
-                              **{"from": "A", "to": "B"})]}
+    m, frame = _imk_column()
     x, _, moment = opensees_hinges.transient(frame, ag, dt, "B")
     lost = np.flatnonzero(moment[1:, 0] == 0.0)[0] + 1
     out = run_many(m, "linear", "newmark", make_outputs(m, ["B"]), ag[None, :], dt, np.zeros(m.n_coordinates),
