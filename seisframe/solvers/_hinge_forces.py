@@ -33,6 +33,7 @@ import numpy as np
 from ..hinges._kernels import (MOMENT, STATE, TANGENT, THETA, commit, hinge_apply_failure,  # noqa: F401
                                hinge_failure_met, hinge_newton_tangent, hinge_start, hinge_trial)
 from .._jit import jit
+from ._linalg import assign
 
 __all__ = ["hinge_slopes", "hinge_rotation", "rotation_gradient", "rotation_hessian", "hinge_states",
            "start_hinges", "add_hinge_force", "add_hinge_tangent_band", "add_hinge_tangent_dense", "commit_hinges",
@@ -78,7 +79,7 @@ def rotation_gradient(u, index, linear, h, out):
 @jit
 def rotation_hessian(u, index, linear, h, out):
     """``∂²θ/∂(a₀, a₁, b₀, b₁)²`` of hinge h into out (4, 4), rad (0 when `linear`)."""
-    out[:, :] = 0.0
+    out.fill(0.0)
     if linear:
         return
     a0, a1, b0, b1 = hinge_slopes(u, index, h)
@@ -109,7 +110,7 @@ def start_hinges(system, u, committed, trial):
         if theta != 0.0:
             hinge_trial(system.hinge_law[h], system.hinge_parameters[h], committed[h], theta, trial[h])
             commit(trial[h], committed[h])
-    trial[:, :] = committed
+    assign(trial, committed)
 
 
 @jit

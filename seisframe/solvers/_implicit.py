@@ -24,7 +24,7 @@ from ._forces import add_axial_tangent_band, internal_force, largest_chord_strai
 from ._hinge_forces import (MOMENT, THETA, add_hinge_force, add_hinge_tangent_band, commit_hinges,
                             hinge_energy_step, hinge_newton_tangent, hinge_states, note_failures, settle_failures,
                             start_hinges)
-from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
+from ._linalg import assign, band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
 from ._record import divergence_code, effective_load, is_diverged, mark_lost, passed_collapse, record_state
 from .._jit import jit
 
@@ -323,10 +323,10 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
     ut, vt, at, ft = np.empty_like(u), np.empty_like(u), np.empty_like(u), np.empty_like(u)
     for cut in range(1, step_cuts + 1):
         parts = 2 ** cut
-        committed[:, :] = start
-        ut[:] = u
-        vt[:] = v
-        at[:] = a
+        assign(committed, start)
+        assign(ut, u)
+        assign(vt, v)
+        assign(at, a)
         _hinged_force(system, u, committed, trial, ft)  # f(u): the failed step overwrote `force`
         work_done = 0.0
         code = OK
@@ -344,16 +344,16 @@ def _cut(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, j
                 break
             work_done += hinge_energy_step(committed, trial)
             commit_hinges(trial, committed)
-            ut[:] = u1
-            vt[:] = v1
-            at[:] = a1
+            assign(ut, u1)
+            assign(vt, v1)
+            assign(at, a1)
         if code == NON_FINITE:
             return code
         if code == OK:
-            force[:] = ft
+            assign(force, ft)
             energy[0] += work_done
             return OK
-    committed[:, :] = start
+    assign(committed, start)
     return FAILED
 
 
@@ -454,7 +454,7 @@ def implicit_hinged_run(system, outputs, ground_acceleration, dt, alpha, u0, v0,
     for step in range(1, n_steps + 1):
         g0, g1 = ground_acceleration[step - 1], ground_acceleration[step]
         if balance:
-            f0[:] = force
+            assign(f0, force)
         code = _advance(system, u, v, a, force, u1, v1, a1, load, old, residual, delta, work, jacobian, g0, g1, dt,
                         alpha, tolerance, max_iterations, committed, trial, met, factored, newton)
         if code == OK and hinged:

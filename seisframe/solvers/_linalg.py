@@ -46,6 +46,7 @@ import numpy as np
 from .._jit import jit
 
 __all__ = [
+    "assign",
     "band_add",
     "band_ldlt_factor",
     "band_ldlt_solve",
@@ -57,6 +58,19 @@ __all__ = [
     "lu_solve",
     "to_band",
 ]
+
+@jit
+def assign(target, source):
+    """``target[...] = source`` for two arrays of one shape, element by element.
+
+    Numba's slice assignment (``target[:] = source``) checks the shapes for broadcasting and compiles
+    the formatting of its error message with every kernel that uses it: some seconds of compilation
+    each, for nothing a kernel here needs.
+    """
+    flat, values = target.reshape(-1), source.reshape(-1)
+    for i in range(flat.shape[0]):
+        flat[i] = values[i]
+
 
 # Smallest magnitude accepted for a pivot of `band_ldlt_factor` and `lu_factor`.
 _PIVOT_MIN = 1e-300

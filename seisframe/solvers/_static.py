@@ -9,7 +9,7 @@ import numpy as np
 from ._forces import add_axial_tangent_band, internal_force
 from ._hinge_forces import add_hinge_force, add_hinge_tangent_band, commit_hinges, hinge_states, start_hinges
 from ._implicit import newton_done
-from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve
+from ._linalg import assign, band_add, band_ldlt_factor, band_ldlt_solve
 from .._jit import jit
 
 __all__ = ["static_solve"]
@@ -83,10 +83,10 @@ def static_solve(system, load_steps, tolerance, max_iterations, out):
     reached, increment, halvings = 0.0, 1.0 / load_steps, 0
     while reached < 1.0 - 1e-12:
         step = min(increment, 1.0 - reached)
-        trial[:] = out
+        assign(trial, out)
         if _newton(system, trial, reached + step, tolerance, max_iterations, residual, delta, jacobian, committed,
                    hinge_trial):
-            out[:] = trial
+            assign(out, trial)
             commit_hinges(hinge_trial, committed)
             reached += step
         else:
