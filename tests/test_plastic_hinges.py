@@ -194,6 +194,52 @@ def test_cantilever_below_yield_is_the_column_and_the_spring_in_series(fraction)
     assert node_x(m, u, "B") == pytest.approx(load * HEIGHT**3 / (3 * EI) + load * HEIGHT**2 / K_HINGE, rel=2e-4)
 
 
+def test_cantilever_under_cyclic_tip_displacement_traces_the_closed_form_loop():
+    """The cantilever on an elastic-plastic base hinge, its tip driven (displacement control, as a
+    pushover, the hinge committed each increment) through three cycles of ±4 times its yield
+    displacement: the tip shear is the series law's, ``V = δ/f`` with ``f = h³/3EI + h²/K`` until
+    ``V_y = M_y/h``, then V_y, unloading along 1/f; each cycle of amplitude δ dissipates
+    ``4 V_y (δ − V_y f)`` (the parallelogram's area): the hinge's work is that, the first quarter's
+    ``V_y (δ − V_y f)`` and the ``M_y²/2K`` it holds at the end."""
+    from seisframe.solvers._pushover import _Work, _increment
+    from seisframe.solvers._hinge_forces import commit_hinges, hinge_energy_step
+    from seisframe.solvers._system import make_system
+
+    m = cantilever()
+    system = make_system(m, "linear")
+    control = m.node_index[m.node_names.index("B")][0]
+    pattern = np.zeros(m.n_coordinates)
+    pattern[control] = 1.0  # 1 N at the tip: the load factor is the tip shear
+    flexibility = HEIGHT ** 3 / (3 * EI) + HEIGHT ** 2 / K_HINGE
+    v_y = M_Y / HEIGHT
+    amplitude = 4.0 * v_y * flexibility
+    quarter = np.linspace(0.0, amplitude, 41)[1:]
+    path = np.concatenate([quarter, amplitude - 2 * quarter, -amplitude + 2 * quarter] * 1
+                          + [amplitude - 2 * quarter, -amplitude + 2 * quarter] * 2)
+    work = _Work(system, np.zeros(m.n_coordinates))
+    u, lam, energy = np.zeros(m.n_coordinates), 0.0, 0.0
+    tips, shears = [0.0], [0.0]
+    for target in path:
+        u, lam = _increment(system, u, lam, pattern, control, target, work, 1e-12, 30)
+        energy += hinge_energy_step(work.committed, work.trial)
+        commit_hinges(work.trial, work.committed)
+        tips.append(u[control])
+        shears.append(lam)
+    tips, shears = np.array(tips), np.array(shears)
+    # the closed-form loop: the shear follows the elastic line from the last reversal, capped at ±V_y
+    expected, at, shear = [0.0], 0.0, 0.0
+    for tip in tips[1:]:
+        shear = float(np.clip(shear + (tip - at) / flexibility, -v_y, v_y))
+        at = tip
+        expected.append(shear)
+    np.testing.assert_allclose(shears, expected, rtol=0, atol=1e-9 * v_y)
+    assert np.abs(shears).max() == pytest.approx(v_y, rel=1e-12)
+    loop = 4.0 * v_y * (amplitude - v_y * flexibility)  # each of the three full cycles after the first quarter
+    first = v_y * (amplitude - v_y * flexibility)  # the first quarter's plastic excursion
+    held = 0.5 * M_Y ** 2 / K_HINGE  # what the hinge still holds at the end, on its plateau
+    assert energy == pytest.approx(first + 3 * loop + held, rel=1e-9)
+
+
 def test_cantilever_collapses_at_the_plastic_load_when_linear():
     m = cantilever(1.01 * M_Y / HEIGHT)
     with pytest.raises(SeisframeError, match=r"carries 99.0\d* % of its loads.*A-B:start.*mechanism"):
