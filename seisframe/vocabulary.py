@@ -133,14 +133,14 @@ from an exact-strain beam: an elastica's tip off by about 0.7 x the strain x the
 (docs/validation.md); `check`, `run` and `summary` say so."""
 
 ENERGIES = ("input_energy", "kinetic_energy", "damping_energy", "strain_energy", "energy_balance_error")
-"""The energy balance of a run of a frame with plastic hinges by Newmark or HHT, beside its
-``dissipated_energy``: input = kinetic + damping + strain + dissipated, and the balance's error."""
+"""The energy balance of a run of a frame with plastic hinges, beside its ``dissipated_energy``:
+input = kinetic + damping + strain + dissipated, and the balance's error (exact to Newton's tolerance
+by Newmark; HHT-α's numerical damping; central difference's second-order error)."""
 
 DIAGNOSTICS = ("newton_iterations", "newton_residual", "stopped_at", "stop_reason", "peak_chord_strain",
                "dissipated_energy", *ENERGIES)
 """What each run says of how it went, beside its status (`stop_reason` is text, the others numbers);
-``dissipated_energy`` and the `ENERGIES` are stored only for frames with plastic hinges (the
-`ENERGIES` NaN by central difference)."""
+``dissipated_energy`` and the `ENERGIES` are stored only for frames with plastic hinges."""
 
 
 def peak_name(quantity: str, dynamic: bool = False) -> str:
@@ -262,7 +262,8 @@ VARIABLES = {  # name: (units, long name) of every other variable of a result
     "strain_energy": ("J", "work of the members' internal forces over the run (their elastic, and geometric, "
                            "energy at the end, from the static state)"),
     "energy_balance_error": ("1", "input - kinetic - damping - strain - dissipated energy, over the largest of them: "
-                                  "0 to Newton's tolerance by Newmark, the numerical damping of HHT-alpha"),
+                                  "0 to Newton's tolerance by Newmark, the numerical damping of HHT-alpha, second order by central "
+                                  "difference"),
 }
 
 

@@ -390,6 +390,29 @@ def test_the_energy_balance_of_a_yielding_column():
     assert damped["energy_balance_error"][0] <= 1e-9
 
 
+def test_the_energy_balance_by_central_difference():
+    """The damped yielding column (C = 0.5 M) by central difference at half its critical step keeps its
+    balance to 1e-6 (its centred velocities and trapezoidal works are second order, not exact; measured
+    2e-8), and its input, damping and hinge energies are Newmark's at dt/16 to twice the change Newmark's
+    own take from dt/8 to dt/16 (measured 5-8e-5 against 1.1e-4)."""
+    ag, dt = _el_centro()
+    m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"},
+                 {"p": HingeLawSpec(law="bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=2,
+                 section=COLUMN)
+
+    def run(integrator, parts):
+        fine = np.interp(np.arange(parts * (ag.size - 1) + 1) * dt / parts, np.arange(ag.size) * dt, ag)
+        return run_many(m, "linear", integrator, make_outputs(m, ["B"], parts), fine[None, :], dt / parts,
+                        np.zeros(m.n_coordinates), quantities=("displacement",), alpha=0.5, tolerance=1e-10)
+
+    parts = int(np.ceil(dt / (0.5 * critical_step(m, "linear"))))
+    explicit, eighth, sixteenth = run("central-difference", parts), run("newmark", 8), run("newmark", 16)
+    assert explicit["status"][0] == "ok" and explicit["energy_balance_error"][0] <= 1e-6
+    for name in ("input_energy", "damping_energy", "dissipated_energy"):
+        change = abs(sixteenth[name][0] - eighth[name][0])
+        assert abs(explicit[name][0] - sixteenth[name][0]) <= 2 * change, name
+
+
 def test_modal_integration_of_a_hinged_frame_is_refused():
     with pytest.raises(SeisframeError, match="'modal' cannot run a frame with plastic hinges"):
         _sdof("linear", "modal")

@@ -250,7 +250,7 @@ def run_many(model, formulation, integrator, outputs, ground, dt, u0, *, alpha=0
     workers = workers or os.cpu_count() or 1
     newton = np.zeros((n_runs, 3))  # most Newton updates, worst residual, largest chord strain
     per_hinge = (n_runs, n_records, model.n_hinges)
-    balance = integrator in ("newmark", "hht")  # central difference: the hinges' work alone
+    balance = integrator in ("newmark", "hht", "central-difference")
     hinges = (np.full(per_hinge, np.nan), np.full(per_hinge, np.nan), np.zeros((n_runs, len(ENERGY) if balance else 1)))
     if (formulation in ("linear", "pdelta") and integrator in ("newmark", "hht", "central-difference")
             and n_runs >= SMALL * workers and not model.n_hinges):

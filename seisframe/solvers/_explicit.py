@@ -6,14 +6,16 @@ Second order; stable for ``Δt < 2/ω_max`` (undamped), where the axial modes se
 refuses a larger step unless the user forces it (`critical_step`).
 
 Plastic hinges add their force to f(u): one trial from the committed state at each step's u, then its
-commit (the state is explicit: nothing is iterated). Their stiffness enters the critical step.
+commit (the state is explicit: nothing is iterated). Their stiffness enters the critical step. With
+an ``energy`` of 6 entries the run keeps its energy balance (`_account`: the trapezoidal works
+between steps, the centred velocities; second order, not exact as Newmark's).
 """
 import numpy as np
 
 from ._forces import internal_force
 from ._hinge_forces import add_hinge_force, commit_hinges, hinge_energy_step, hinge_states, start_hinges
 from ._implicit import COLLAPSED, FAILED, OK, _lost, initial_acceleration, record_hinges
-from ._linalg import band_add, band_ldlt_factor, band_ldlt_solve, band_matvec_add
+from ._linalg import assign, band_add, band_ldlt_factor, band_ldlt_solve, band_matvec, band_matvec_add
 from ._record import divergence_code, effective_load, is_diverged, passed_collapse, record_state
 from .._jit import jit
 
@@ -27,6 +29,35 @@ def central_difference_run(system, outputs, ground_acceleration, dt, u0, v0, dis
     none = np.empty((displacement.shape[0], 0))
     return central_difference_hinged_run(system, outputs, ground_acceleration, dt, u0, v0, displacement, velocity,
                                          acceleration, reaction, none, none, np.zeros(1))
+
+
+@jit
+def _account(system, step, previous, u, following, dt, last, now, velocity, scratch, energy):
+    """The works of the interval n−1 → n (trapezoidal in u, as `seisframe.solvers._implicit.ENERGY`
+    says) from ``last`` and ``now`` (each (3, n): effective load, internal force, damping force at the
+    step), the centred velocity at n, and the kinetic energy there (at step 0: the start's too); then
+    ``now`` becomes ``last``."""
+    for i in range(u.shape[0]):
+        velocity[i] = (following[i] - previous[i]) / (2.0 * dt)
+    band_matvec(system.damping, velocity, now[2])
+    if step > 0:
+        applied = internal = damping = 0.0
+        for i in range(u.shape[0]):
+            du = u[i] - previous[i]
+            applied += 0.5 * du * (last[0, i] + now[0, i])
+            internal += 0.5 * du * (last[1, i] + now[1, i])
+            damping += 0.5 * du * (last[2, i] + now[2, i])
+        energy[1] += applied
+        energy[2] += damping
+        energy[3] += internal
+    band_matvec(system.mass, velocity, scratch)
+    kinetic = 0.0
+    for i in range(u.shape[0]):
+        kinetic += 0.5 * velocity[i] * scratch[i]
+    energy[4] = kinetic
+    if step == 0:
+        energy[5] = kinetic
+    assign(last, now)
 
 
 @jit
@@ -51,12 +82,17 @@ def central_difference_hinged_run(system, outputs, ground_acceleration, dt, u0, 
         _lost(0, displacement, velocity, acceleration, reaction, hinge_rotation, hinge_moment)
         return FAILED
     rhs, work, following, v = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    balance = energy.shape[0] > 1
+    last, now, centred, scratch = np.empty((3, n)), np.empty((3, n)), np.empty(n), np.empty(n)
     n_steps = ground_acceleration.shape[0] - 1
     for step in range(n_steps + 1):
         effective_load(system, ground_acceleration[step], rhs)
         internal_force(u, system.stiffness, system.nonlinear, system.position_index, system.chord,
                        system.length, system.rigidity, work)
         add_hinge_force(system, u, committed, trial, work)
+        if balance:
+            assign(now[0], rhs)
+            assign(now[1], work)
         if step > 0:  # the state at step 0 is the committed one
             energy[0] += hinge_energy_step(committed, trial)
             commit_hinges(trial, committed)
@@ -66,6 +102,8 @@ def central_difference_hinged_run(system, outputs, ground_acceleration, dt, u0, 
         band_matvec_add(system.mass, work, 1.0, rhs)
         band_matvec_add(system.damping, previous, 0.5 / dt, rhs)
         band_ldlt_solve(lhs, rhs, following)
+        if balance:
+            _account(system, step, previous, u, following, dt, last, now, centred, scratch, energy)
         if step % outputs.every == 0:
             for i in range(n):
                 v[i] = (following[i] - previous[i]) / (2.0 * dt)
