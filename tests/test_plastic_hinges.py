@@ -393,11 +393,13 @@ def test_the_energy_balance_of_a_yielding_column():
 def test_the_energy_balance_by_central_difference():
     """The damped yielding column (C = 0.5 M) by central difference at half its critical step keeps its
     balance to 1e-6 (its centred velocities and trapezoidal works are second order, not exact; measured
-    2e-8), and its input, damping and hinge energies are Newmark's at dt/16 to twice the change Newmark's
-    own take from dt/8 to dt/16 (measured 5-8e-5 against 1.1e-4)."""
-    ag, dt = _el_centro()
+    2e-8), and its input, damping and hinge energies are Newmark's at dt/16 to twice the two codes'
+    own changes (Newmark's from dt/8 to dt/16, central difference's from half to a quarter of the
+    critical step; measured at 0.37-0.43 of that). The light column on one element, 2.5 s of the
+    record (it yields from 1.9 s): central difference's step is small."""
+    ag, dt = _el_centro(2.5)
     m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"},
-                 {"p": HingeLawSpec(law="bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=2,
+                 {"p": HingeLawSpec(law="bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=1,
                  section=COLUMN)
 
     def run(integrator, parts):
@@ -406,11 +408,14 @@ def test_the_energy_balance_by_central_difference():
                         np.zeros(m.n_coordinates), quantities=("displacement",), alpha=0.5, tolerance=1e-10)
 
     parts = int(np.ceil(dt / (0.5 * critical_step(m, "linear"))))
-    explicit, eighth, sixteenth = run("central-difference", parts), run("newmark", 8), run("newmark", 16)
-    assert explicit["status"][0] == "ok" and explicit["energy_balance_error"][0] <= 1e-6
+    explicit, finer = run("central-difference", parts), run("central-difference", 2 * parts)
+    eighth, sixteenth = run("newmark", 8), run("newmark", 16)
+    for run_ in (explicit, finer):
+        assert run_["status"][0] == "ok" and run_["energy_balance_error"][0] <= 1e-6
+    assert explicit["dissipated_energy"][0] > 0.1 * explicit["input_energy"][0]  # it yields
     for name in ("input_energy", "damping_energy", "dissipated_energy"):
-        change = abs(sixteenth[name][0] - eighth[name][0])
-        assert abs(explicit[name][0] - sixteenth[name][0]) <= 2 * change, name
+        own = abs(finer[name][0] - explicit[name][0]) + abs(sixteenth[name][0] - eighth[name][0])
+        assert abs(explicit[name][0] - sixteenth[name][0]) <= 2 * own, name
 
 
 def test_modal_integration_of_a_hinged_frame_is_refused():
@@ -753,11 +758,13 @@ def test_a_hinged_run_stops_inside_the_kernel_at_the_record_whose_drift_passes_t
     """The yielding column under El Centro x 2 with a collapse drift between its records: the kernel
     returns `collapsed` at the first record whose |drift| = |x_B − x_A|/h passes it (computed here from
     the free run's records), its records up to there are the free run's bit for bit, NaN after, and
-    the hinges' work stops there (less than the free run's: the rest of the record was not run)."""
-    ag, dt = _el_centro()
+    the hinges' work stops there (less than the free run's: the rest of the record was not run).
+    The column of steel (one element, as the central-difference test below), 2.5 s of the record.""" 
+    ag, dt = _el_centro(2.5)
     ag = 2.0 * ag
     m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"},
-                 {"p": law("bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=2, section=COLUMN)
+                 {"p": law("bilinear", **SDOF_HINGE)}, masses={"B": TOP_MASS}, elements=1,
+                 section=dict(COLUMN, rho=7850.0))
     if integrator == "central-difference":
         dt_run = 0.5 * critical_step(m, "linear")
         every = max(1, int(round(dt / dt_run)))
