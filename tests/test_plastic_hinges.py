@@ -759,7 +759,7 @@ def test_a_hinged_run_stops_inside_the_kernel_at_the_record_whose_drift_passes_t
     returns `collapsed` at the first record whose |drift| = |x_B − x_A|/h passes it (computed here from
     the free run's records), its records up to there are the free run's bit for bit, NaN after, and
     the hinges' work stops there (less than the free run's: the rest of the record was not run).
-    The column of steel (one element, as the central-difference test below), 2.5 s of the record.""" 
+    The column of steel (one element, as the central-difference test above), 2.5 s of the record."""
     ag, dt = _el_centro(2.5)
     ag = 2.0 * ag
     m, _ = model({"A": (0.0, 0.0), "B": (0.0, HEIGHT)}, [("A", "B", {"start": "p"})], {"A": "fixed"},
