@@ -18,6 +18,7 @@ from .._errors import SeisframeError
 from ..campaign import damping_stiffness
 from ..solvers import make_outputs, run_many
 from ..vocabulary import OK
+from ._peaks import PEAK_FLOOR
 
 __all__ = ["Departure", "LADDER", "BISECTIONS", "find_departures", "departure_measure"]
 
@@ -113,7 +114,6 @@ class _Search:
 
     def differences(self, formulation, multipliers):
         """Relative difference of each multiplier's peaks from ancf's (inf where either run failed)."""
-        from ._measure import PEAK_FLOOR
 
         out = []
         for peak, reference in zip(self.run(formulation, multipliers), self.run("ancf", multipliers)):

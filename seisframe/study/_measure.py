@@ -16,6 +16,7 @@ from ..plots._hinges import YIELD_ROTATION
 from ..vocabulary import COLLAPSED, DIVERGED, FAILED, KEEPS_PEAKS, OK
 from ._budget import predicted_seconds, probe
 from ._departure import find_departures
+from ._peaks import PEAK_FLOOR, peak_difference
 from ._grid import expand_settings, study_refinements, study_steps
 from ._plot import pareto_front
 from ._scene import prepare_scene
@@ -35,9 +36,6 @@ SKIPPED = "skipped (predicted {seconds:.3g} s > budget {budget:g} s)"
 
 REPEATS = 3
 """Timed batches per setting (after the run that gives its result); the best one counts."""
-
-PEAK_FLOOR = 0.01
-"""Components whose reference peak is below this fraction of the largest are left out of the peak error."""
 
 REFERENCE_DIVISOR = 8
 """The reference's step: the finest step of the grid divided by this."""
@@ -314,27 +312,6 @@ def _common_grid(dt, u, dt_ref, u_ref):
         return u[:n], _resample(np.arange(n) * dt, dt_ref, u_ref)
     n = int(np.sum(np.arange(u_ref.shape[0]) * dt_ref <= end))
     return _resample(np.arange(n) * dt_ref, dt, u), u_ref[:n]
-
-
-def peak_difference(u, u_ref):
-    """max over components of ``|peak − peak_ref| / peak_ref``, peaks being max |u| over each one's
-    own steps; components whose reference peak is below PEAK_FLOOR of the largest are left out.
-
-    Parameters
-    ----------
-    u, u_ref : ndarray (n_t, n_components) and (n_t_ref, n_components)
-        Histories of one quantity (any units, the same for both).
-
-    Returns
-    -------
-    float
-        1; NaN when the reference's largest peak is 0.
-    """
-    peak, peak_ref = np.abs(u).max(axis=0), np.abs(u_ref).max(axis=0)
-    if peak_ref.max() == 0:
-        return math.nan
-    kept = peak_ref >= PEAK_FLOOR * peak_ref.max()
-    return float(np.max(np.abs(peak[kept] - peak_ref[kept]) / peak_ref[kept]))
 
 
 def history_errors(dt, u, dt_ref, u_ref):

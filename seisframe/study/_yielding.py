@@ -25,6 +25,7 @@ from ..campaign import damping_stiffness
 from ..campaign._collapse import RUNAWAY
 from ..solvers import make_outputs, run_many
 from ..vocabulary import COLLAPSED, DIVERGED, OK
+from ._peaks import peak_difference
 
 __all__ = ["LADDER_CAP", "LADDER_RUNGS", "LADDER_START", "LADDER_SPLITS", "SCENE_SHARE", "NOMINAL_ORDER",
            "REFERENCE_TOLERANCE", "Ladder", "Climb", "Convergence", "output_nodes", "drift_histories",
@@ -406,7 +407,6 @@ def relative_change(histories, references, floor=0.0):
     run's history (n_t, n_components) against its reference's (NaN samples, after a run stopped, left
     out; values below `floor` in magnitude taken as 0). A run whose reference's peaks are all 0 counts
     only if its own are not (then inf); NaN when no run counts, or none is recorded."""
-    from ._measure import peak_difference
 
     if histories is None or references is None or histories.shape[-1] == 0:
         return math.nan
