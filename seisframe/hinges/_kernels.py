@@ -368,12 +368,12 @@ def _imk_failure(p, s, ui, du, fi, on_backbone, energy_exhausted):
     elif fail_dn or fail_rn:
         fi = 0.0
         failure = 5.0 if failure == 3 else 4.0
-    if failure >= 3 and fi == 0.0:
-        s[_BRANCH] = 0.0
     elif failure < 2 and residual:
         failure = 2.0
     elif failure == 0 and on_backbone:
         failure = 1.0
+    if failure >= 3 and fi == 0.0:  # a side lost: no slope
+        s[_BRANCH] = 0.0
     s[_FAILURE] = failure
     return fi
 
