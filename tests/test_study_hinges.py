@@ -22,6 +22,7 @@ from seisframe.solvers import natural_modes, tangent_stiffness
 from seisframe.study import (YIELDING_COLUMNS, expand_settings, is_yielding, prepare_scene, run_study, simulate,
                              study_refinements, study_steps, write_study)
 from seisframe.study._yielding import settle
+from test_study import rows
 
 LIMIT = 0.01
 HEIGHT = 3.0  # the portal's columns, m: drift = x / HEIGHT with the bases A and D fixed
@@ -81,13 +82,6 @@ def study(tmp_path_factory):
     result = run_study(campaign)
     files = write_study(result, folder / "out")
     return campaign, result, files
-
-
-def rows(table, **where):
-    mask = np.ones(len(table), dtype=bool)
-    for key, value in where.items():
-        mask &= (table[key] == value).to_numpy()
-    return table[mask].sort_values("dt")
 
 
 def peak_drifts(response):
